@@ -1,0 +1,30 @@
+# vdyn — quick start: `make demo`, then `make test`.
+PYTHON ?= python3
+VENV   := .venv
+BIN    := $(VENV)/bin
+STAMP  := $(VENV)/.installed
+
+.PHONY: install demo test lint clean
+
+install: $(STAMP)
+
+$(STAMP): pyproject.toml
+	$(PYTHON) -m venv $(VENV)
+	$(BIN)/python -m pip install --quiet --upgrade pip
+	$(BIN)/python -m pip install --quiet -e '.[dev,plot]'
+	touch $(STAMP)
+
+demo: install
+	$(BIN)/vdyn validate vehicles/*.toml
+	$(BIN)/vdyn traction vehicles/gillespie-rwd-sedan.toml
+	$(BIN)/vdyn traction vehicles/bma4723-fwd-car.toml --format csv
+	$(BIN)/vdyn brake-efficiency vehicles/gillespie-brake-example.toml --pressures 100:700:100psi --units us
+
+lint: install
+	$(BIN)/ruff check src tests
+
+test: install lint
+	$(BIN)/python -m pytest
+
+clean:
+	rm -rf $(VENV) build src/*.egg-info .pytest_cache .hypothesis
