@@ -1,0 +1,3 @@
+from vdyn.cli import main
+
+main()

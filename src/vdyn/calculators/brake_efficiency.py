@@ -1,0 +1,118 @@
+"""``vdyn brake-efficiency``: proportioning, braking coefficients, efficiency, first lockup."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from vdyn import G0
+
+from vdyn.calculators.needs import Chassis, Needs
+from vdyn.physics import braking as phys
+from vdyn.result import Column, Result
+from vdyn.spec.loader import LoadedSpec
+
+#: Default front application pressures: 500 kPa to 10 MPa in 500 kPa steps.
+DEFAULT_PRESSURES = [500e3 * i for i in range(1, 21)]
+
+COLUMNS = [
+    Column("front_pressure", "pressure"),
+    Column("rear_pressure", "pressure"),
+    Column("front_brake_force", "force"),
+    Column("rear_brake_force", "force"),
+    Column("deceleration", "acceleration"),
+    Column("front_axle_load", "force"),
+    Column("rear_axle_load", "force"),
+    Column("front_braking_coefficient"),
+    Column("rear_braking_coefficient"),
+    Column("braking_efficiency", "percent"),
+]
+
+
+class BrakeSystem:
+    """Line pressures and axle brake forces as functions of the front application pressure."""
+
+    def __init__(self, needs: Needs):
+        self.front_gain = needs.get("brakes.front_gain")
+        self.rear_gain = needs.get("brakes.rear_gain")
+        self.proportioning = needs.get("brakes.proportioning")
+        self.front_radius = needs.tire("front", "rolling_radius")
+        self.rear_radius = needs.tire("rear", "rolling_radius")
+
+    def forces(self, front_pressure):
+        """(rear pressure, front force, rear force) for front pressures (eqs 3-31, 3-32)."""
+        p = np.asarray(front_pressure, dtype=float)
+        front = phys.axle_brake_force(self.front_gain, p, self.front_radius)
+        prop = self.proportioning
+        if prop.kind == "valve":
+            rear_p = phys.valve_rear_pressure(p, prop.knee_pressure, prop.slope)
+            rear = phys.axle_brake_force(self.rear_gain, rear_p, self.rear_radius)
+        else:
+            rear = front * (1.0 - prop.front_share) / prop.front_share
+            rear_p = rear * self.rear_radius / (2.0 * self.rear_gain)
+        return rear_p, front, rear
+
+    def breakpoints(self) -> list[float]:
+        """Front pressures where the system is piecewise linear: 0, the knee, and far beyond."""
+        knee = [self.proportioning.knee_pressure] if self.proportioning.kind == "valve" else []
+        return [0.0, *knee, 1e12]
+
+
+def brake_efficiency(loaded: LoadedSpec, *, mu: float | None = None, pressures: list[float] | None = None) -> Result:
+    """Gillespie eqs 3-21 … 3-33 over a list of front application pressures."""
+    needs = Needs(loaded, "brake-efficiency")
+    car = Chassis(needs)
+    brakes = BrakeSystem(needs)
+    mu = needs.mu(mu)
+    needs.check()
+
+    p = np.asarray(pressures if pressures is not None else DEFAULT_PRESSURES, dtype=float)
+    rear_p, ff, fr = brakes.forces(p)
+    decel = phys.deceleration_g(ff, fr, car.weight)
+    wf, wr = phys.braking_axle_loads(car.front_static, car.rear_static, car.cg_height, car.wheelbase, decel)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        mu_f = np.where(wf > 0, ff / wf, np.nan)
+        mu_r = np.where(wr > 0, fr / wr, np.nan)
+    eff = phys.braking_efficiency(decel, mu_f, mu_r)
+    notes: list[str] = []
+    if np.any(wr <= 0):
+        notes.append("rear wheels lift at the highest pressures: their braking coefficient is left empty")
+    rows = [
+        [float(p[i]), float(rear_p[i]), float(ff[i]), float(fr[i]), float(decel[i]) * G0,
+         float(wf[i]), float(wr[i]), _num(mu_f[i]), _num(mu_r[i]), _num(eff[i])]
+        for i in range(p.size)
+    ]
+
+    # First lockup, solved exactly on the piecewise-linear pressure map (eqs 3-23/3-24).
+    xs = np.asarray(brakes.breakpoints())
+    _, bf, br = brakes.forces(xs)
+    margin_f, margin_r = phys.lockup_margins(bf, br, car.front_static, car.rear_static, car.cg_height, car.wheelbase, mu)
+    p_front = phys.first_root_piecewise_linear(xs, margin_f)
+    p_rear = phys.first_root_piecewise_linear(xs, margin_r)
+    candidates = [x for x in (p_front, p_rear) if x is not None]
+    if not candidates:
+        axle = p_lock = decel_lock = eff_lock = None
+        notes.append("no axle locks at any pressure")
+    else:
+        p_lock = min(candidates)
+        if p_front is not None and p_rear is not None and abs(p_front - p_rear) <= 1e-9 * max(p_lock, 1.0):
+            axle = "both"
+        else:
+            axle = "front" if p_lock == p_front else "rear"
+        _, lf, lr = brakes.forces(p_lock)
+        d = float(phys.deceleration_g(lf, lr, car.weight))
+        decel_lock = d * G0
+        eff_lock = d / mu  # the locking axle's braking coefficient equals mu there
+    summary = [
+        (Column("first_lockup_axle", "text"), axle),
+        (Column("lockup_pressure", "pressure"), p_lock),
+        (Column("lockup_deceleration", "acceleration"), decel_lock),
+        (Column("efficiency_at_lockup", "percent"), eff_lock),
+        (Column("ideal_front_share"), float(phys.ideal_front_share(car.front_static, car.rear_static, car.cg_height, car.wheelbase, mu))),
+        (Column("mu"), mu),
+    ]
+    return Result("brake-efficiency", loaded.spec.name, loaded.source, summary, COLUMNS, rows, notes)
+
+
+def _num(x) -> float | None:
+    x = float(x)
+    return x if np.isfinite(x) else None

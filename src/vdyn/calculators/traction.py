@@ -1,0 +1,95 @@
+"""``vdyn traction``: traction-limited acceleration for every drive configuration."""
+
+from __future__ import annotations
+
+import math
+
+from vdyn import G0
+from vdyn.calculators.needs import Chassis, Needs
+from vdyn.physics import traction as phys
+from vdyn.result import Column, Result
+from vdyn.spec.loader import LoadedSpec
+
+CONFIGURATIONS = ("rwd-solid-open", "rwd-locked", "fwd-solid-open", "fwd-locked", "awd")
+
+COLUMNS = [
+    Column("configuration", "text"),
+    Column("max_tractive_force", "force"),
+    Column("max_acceleration", "acceleration"),
+    Column("drive_axle_load", "force"),
+    Column("gradeability", "percent"),
+]
+
+
+def own_configuration(spec) -> str | None:
+    d = spec.driveline
+    if d.driven is None:
+        return None
+    if d.driven == "all":
+        return "awd"
+    prefix = "rwd" if d.driven == "rear" else "fwd"
+    open_solid = (d.axle or "solid") == "solid" and (d.differential or "open") == "open"
+    return f"{prefix}-solid-open" if open_solid else f"{prefix}-locked"
+
+
+def _finite(x) -> float | None:
+    x = float(x)
+    return x if math.isfinite(x) else None
+
+
+def traction(loaded: LoadedSpec, *, mu: float | None = None) -> Result:
+    """Gillespie eqs 2-23 … 2-26 for the five configurations; summary = the spec's own."""
+    needs = Needs(loaded, "traction")
+    car = Chassis(needs)
+    mu = needs.mu(mu)
+    needs.get("driveline.driven")
+    needs.check()
+    spec = loaded.spec
+
+    # Only the solid-axle open-differential rows need the driveline and roll data.
+    nf = spec.driveline.final_drive_ratio
+    kf, kr = spec.suspension.front_roll_stiffness, spec.suspension.rear_roll_stiffness
+    radius = {axle: needs.tire(axle, "rolling_radius", optional=True) for axle in ("front", "rear")}
+    tracks = {"front": spec.geometry.front_track, "rear": spec.geometry.rear_track}
+    fr = spec.aero.rolling_resistance_coefficient or 0.0
+
+    notes: list[str] = []
+    rows = []
+    for config in CONFIGURATIONS:
+        if config == "awd":
+            force, load, grade = mu * car.weight, car.weight, phys.gradeability(1.0, car.cg_height, car.wheelbase, mu, rear=None, rolling_resistance=fr)
+        else:
+            rear = config.startswith("rwd")
+            axle = "rear" if rear else "front"
+            static = car.rear_static if rear else car.front_static
+            shift = 0.0
+            if config.endswith("solid-open"):
+                absent = [k for k, v in (("driveline.final_drive_ratio", nf), ("tires.rolling_radius", radius[axle]),
+                                         (f"geometry.{axle}_track", tracks[axle]),
+                                         ("suspension.front_roll_stiffness", kf), ("suspension.rear_roll_stiffness", kr)) if v is None]
+                if absent:
+                    notes.append(f"{config}: needs {', '.join(absent)}; left empty")
+                    rows.append([config, None, None, None, None])
+                    continue
+                shift = phys.drive_torque_shift(radius[axle], nf, tracks[axle], kr if rear else kf, kf + kr)
+            force = phys.max_tractive_force(car.weight, static, car.cg_height, car.wheelbase, mu, rear=rear, shift=shift)
+            load = phys.dynamic_drive_axle_load(static, car.weight, car.cg_height, car.wheelbase, force, rear=rear)
+            grade = phys.gradeability(static / car.weight, car.cg_height, car.wheelbase, mu, rear=rear, shift=shift, rolling_resistance=fr)
+            if not math.isfinite(float(force)):
+                notes.append(f"{config}: the non-driven axle lifts before the traction limit (mu·h/L >= 1)")
+        f = _finite(force)
+        rows.append([config, f, None if f is None else f / car.weight * G0, _finite(load) if f is not None else None, _finite(grade)])
+
+    own = own_configuration(spec)
+    row = next(r for r in rows if r[0] == own)
+    if row[1] is None:
+        notes.append(f"the spec's own configuration ({own}) could not be computed")
+    summary = [
+        (Column("configuration", "text"), own),
+        (Column("max_tractive_force", "force"), row[1]),
+        (Column("max_acceleration", "acceleration"), row[2]),
+        (Column("mu"), mu),
+    ]
+    if fr:
+        notes.append(f"gradeability includes rolling resistance f_r = {fr:g}")
+    return Result("traction", spec.name, loaded.source, summary, COLUMNS, rows, notes)

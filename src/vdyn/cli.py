@@ -1,0 +1,154 @@
+"""The ``vdyn`` command line. Each command wires spec -> calculator -> renderer in a few lines."""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+from enum import Enum
+from typing import Annotated
+
+import typer
+
+from vdyn import __version__
+from vdyn.errors import InputError
+
+app = typer.Typer(
+    name="vdyn",
+    help="Road-vehicle dynamics calculators: exact textbook physics on TOML vehicle specs.",
+    no_args_is_help=True,
+    add_completion=True,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
+)
+
+
+class Format(str, Enum):
+    table = "table"
+    csv = "csv"
+    json = "json"
+
+
+class Units(str, Enum):
+    si = "si"
+    us = "us"
+
+
+SpecsArg = Annotated[list[str], typer.Argument(help="Vehicle spec files (.toml), or - for stdin.", metavar="SPEC...")]
+FormatOpt = Annotated[Format, typer.Option("--format", "-f", help="Output format.")]
+UnitsOpt = Annotated[Units, typer.Option("--units", help="Display units.")]
+SetOpt = Annotated[list[str] | None, typer.Option("--set", help="Override a spec value: KEY=VALUE (dotted key, TOML value). Repeatable.", metavar="KEY=VALUE")]
+MuOpt = Annotated[float | None, typer.Option("--mu", help="Road peak friction; overrides road.mu.", min=1e-9, max=3.0)]
+DebugOpt = Annotated[bool, typer.Option("--debug", help="Show Python tracebacks for errors.")]
+
+
+def _fail(lines: list[str]) -> None:
+    for line in lines:
+        sys.stderr.write(line + "\n")
+
+
+def run(specs: list[str], overrides: list[str] | None, fmt: Format, units: Units, debug: bool,
+        compute: Callable, prepare: Callable[[], dict] | None = None) -> None:
+    """Load each spec, run ``compute(loaded, **options)``, render all results; exit 2 on bad input."""
+    from vdyn.render import render
+    from vdyn.spec.loader import load_spec
+
+    try:
+        options = prepare() if prepare else {}
+    except InputError as exc:
+        _fail(exc.lines)
+        raise typer.Exit(2) from None
+    results, bad = [], False
+    for source in specs:
+        try:
+            results.append(compute(load_spec(source, overrides), **options))
+        except InputError as exc:
+            if debug:
+                raise
+            _fail(exc.lines)
+            bad = True
+    render(results, fmt.value, units.value)
+    if bad:
+        raise typer.Exit(2)
+
+
+def _version(value: bool) -> None:
+    if value:
+        typer.echo(f"vdyn {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[bool, typer.Option("--version", callback=_version, is_eager=True, help="Print the version and exit.")] = False,
+) -> None:
+    """Road-vehicle dynamics calculators. Run `vdyn COMMAND --help` for examples."""
+
+
+@app.command()
+def validate(specs: SpecsArg, overrides: SetOpt = None, debug: DebugOpt = False) -> None:
+    """Validate specs: print OK or every problem, one line each.
+
+    Example: vdyn validate vehicles/*.toml
+    """
+    from vdyn.spec.loader import load_spec
+
+    bad = False
+    for source in specs:
+        try:
+            loaded = load_spec(source, overrides)
+            typer.echo(f"{source}: OK ({loaded.name})")
+        except InputError as exc:
+            if debug:
+                raise
+            _fail(exc.lines)
+            bad = True
+    if bad:
+        raise typer.Exit(2)
+
+
+@app.command()
+def traction(specs: SpecsArg, fmt: FormatOpt = Format.table, units: UnitsOpt = Units.si,
+             overrides: SetOpt = None, mu: MuOpt = None, debug: DebugOpt = False) -> None:
+    """Traction-limited acceleration and gradeability per drive configuration (Gillespie 2-23…2-26).
+
+    Example: vdyn traction vehicles/gillespie-rwd-sedan.toml --mu 0.8 --format csv
+    """
+    from vdyn.calculators.traction import traction as compute
+
+    run(specs, overrides, fmt, units, debug, compute, lambda: {"mu": mu})
+
+
+@app.command("brake-efficiency")
+def brake_efficiency(
+    specs: SpecsArg, fmt: FormatOpt = Format.table, units: UnitsOpt = Units.si, overrides: SetOpt = None,
+    mu: MuOpt = None, debug: DebugOpt = False,
+    pressures: Annotated[str | None, typer.Option("--pressures", help="Front application pressures: list or START:STOP:STEP, unit optional (default kPa; default range 500:10000:500 kPa).")] = None,
+) -> None:
+    """Proportioning, braking coefficients, efficiency and first lockup (Gillespie 3-21…3-33).
+
+    Example: vdyn brake-efficiency vehicles/gillespie-brake-example.toml --pressures 100:700:100psi --mu 0.81
+    """
+    from vdyn.calculators.brake_efficiency import brake_efficiency as compute
+    from vdyn.options import parse_range
+
+    run(specs, overrides, fmt, units, debug, compute,
+        lambda: {"mu": mu, "pressures": parse_range(pressures, "pressure", "--pressures") if pressures else None})
+
+
+def main() -> None:
+    """Console-script entry point: no tracebacks for bad input unless --debug."""
+    debug = "--debug" in sys.argv
+    try:
+        app()
+    except InputError as exc:
+        _fail(exc.lines)
+        sys.exit(2)
+    except KeyboardInterrupt:
+        sys.exit(130)
+    except BrokenPipeError:
+        sys.exit(0)
+    except Exception as exc:  # a bug: say so in one line; --debug shows the traceback
+        if debug:
+            raise
+        sys.stderr.write(f"vdyn: internal error: {type(exc).__name__}: {exc} (run with --debug for the traceback)\n")
+        sys.exit(3)

@@ -1,0 +1,49 @@
+"""Input errors: every bad input becomes one line ``FILE: dotted.key: problem (given, expected)``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class Problem:
+    """One thing wrong with one input."""
+
+    key: str  # dotted path of the offending value, or "" for file-level problems
+    message: str  # what is wrong, including "(given ..., expected ...)" where it helps
+
+    def line(self, source: str) -> str:
+        return f"{source}: {self.key}: {self.message}" if self.key else f"{source}: {self.message}"
+
+
+class InputError(Exception):
+    """Bad input of any kind (spec, option, file). The CLI prints ``lines`` and exits 2."""
+
+    def __init__(self, source: str, problems: list[Problem]):
+        self.source = source
+        self.problems = problems
+        super().__init__("\n".join(self.lines))
+
+    @property
+    def lines(self) -> list[str]:
+        return [p.line(self.source) for p in self.problems]
+
+
+class OptionError(InputError):
+    """A bad command-line option value."""
+
+    def __init__(self, option: str, message: str):
+        super().__init__("vdyn", [Problem(option, message)])
+
+
+def given(value: object) -> str:
+    """Render an input value the way the user wrote it (TOML-ish)."""
+    if isinstance(value, str):
+        return '"' + value.replace('"', '\\"') + '"'
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, dict):
+        return "a table"
+    if isinstance(value, list):
+        return "an array" if value else "an empty array"
+    return repr(value)

@@ -1,0 +1,205 @@
+"""Reading a spec: bytes -> TOML -> ``--set`` overrides -> validated :class:`Spec`.
+
+Every failure becomes an :class:`InputError` whose lines follow the contract:
+``FILE: dotted.key: problem (given ..., expected ...)``.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+import sys
+import tomllib
+import typing
+from dataclasses import dataclass
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from vdyn.errors import InputError, Problem, given
+from vdyn.spec.models import Spec
+
+
+@dataclass(frozen=True)
+class LoadedSpec:
+    """A validated spec and where it came from (a path, or ``-`` for stdin)."""
+
+    spec: Spec
+    source: str
+
+    @property
+    def name(self) -> str:
+        return self.spec.name
+
+
+_stdin_cache: bytes | None = None
+
+
+def read_source(source: str) -> bytes:
+    global _stdin_cache
+    if source == "-":
+        if _stdin_cache is None:
+            _stdin_cache = sys.stdin.buffer.read()
+        return _stdin_cache
+    try:
+        with open(source, "rb") as fh:
+            return fh.read()
+    except OSError as exc:
+        raise InputError(source, [Problem("", f"cannot read the file ({exc.strerror or exc})")]) from None
+
+
+_TOML_POS = re.compile(r"^(?P<msg>.*?)\s*\(at (?:line (?P<line>\d+), column (?P<col>\d+)|end of document)\)$")
+
+
+def parse_toml(data: bytes, source: str) -> dict[str, Any]:
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        raise InputError(
+            source,
+            [Problem("", f"not a UTF-8 text file (given byte 0x{data[exc.start]:02x} at offset {exc.start}, expected a TOML vehicle spec)")],
+        ) from None
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        m = _TOML_POS.match(str(exc))
+        if m and m["line"]:
+            where, msg = f"line {m['line']}, column {m['col']}", m["msg"]
+        elif m:
+            where, msg = "end of file", m["msg"]
+        else:
+            where, msg = "unknown position", str(exc)
+        raise InputError(source, [Problem("", f"TOML syntax error at {where}: {msg}")]) from None
+
+
+def parse_override(text: str) -> tuple[list[str], Any]:
+    """``KEY=VALUE`` -> (dotted path, value). The value is parsed as TOML; if that fails it is a string."""
+    key, sep, raw = text.partition("=")
+    key = key.strip()
+    if not sep or not key or not all(re.fullmatch(r"[A-Za-z0-9_-]+", part) for part in key.split(".")):
+        raise InputError("--set", [Problem("", f"not KEY=VALUE (given {given(text)}, expected e.g. road.mu=0.8)")])
+    raw = raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key.split("."), value
+
+
+def apply_overrides(data: dict[str, Any], overrides: list[str], source: str) -> dict[str, Any]:
+    for text in overrides:
+        path, value = parse_override(text)
+        node = data
+        for i, part in enumerate(path[:-1]):
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                raise InputError(
+                    source,
+                    [Problem(".".join(path[: i + 1]), f"--set cannot descend into a value (given {given(child)}, expected a table)")],
+                )
+            node = child
+        node[path[-1]] = value
+    return data
+
+
+def _model_at(loc: tuple[Any, ...]) -> type[BaseModel] | None:
+    """The pydantic model that owns the last element of ``loc`` (for did-you-mean hints)."""
+    model: type[BaseModel] | None = Spec
+    for part in loc[:-1]:
+        if isinstance(part, int) or model is None:
+            continue
+        field = model.model_fields.get(part)
+        if field is None:
+            return None
+        model = _first_model(field.annotation)
+    return model
+
+
+def _first_model(annotation: Any) -> type[BaseModel] | None:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in typing.get_args(annotation):
+        found = _first_model(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def _dotted(loc: tuple[Any, ...]) -> str:
+    out = ""
+    for part in loc:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out
+
+
+_PLAIN = {
+    "literal_error": "not one of the allowed values",
+    "string_type": "not a string",
+    "int_type": "not an integer",
+    "float_type": "not a number",
+    "float_parsing": "not a number",
+    "list_type": "not an array",
+    "tuple_type": "not an array",
+    "model_type": "not a table",
+    "model_attributes_type": "not a table",
+    "dict_type": "not a table",
+    "too_short": "too short",
+    "too_long": "too long",
+    "string_too_short": "empty",
+    "greater_than_equal": "out of range",
+    "greater_than": "out of range",
+}
+
+
+def problems_from(exc: ValidationError) -> list[Problem]:
+    out: list[Problem] = []
+    for err in exc.errors(include_url=False):
+        loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p.startswith("function-")))
+        # union members show up as extra loc parts (e.g. "float", "none"); drop them
+        loc = tuple(p for p in loc if p not in ("none", "float", "str", "int", "bool", "list[...]"))
+        key = _dotted(loc)
+        kind = err["type"]
+        ctx = err.get("ctx") or {}
+        if kind == "extra_forbidden":
+            model = _model_at(loc)
+            names = list(model.model_fields) if model else []
+            hint = difflib.get_close_matches(str(loc[-1]), names, n=1)
+            tip = f"did you mean '{hint[0]}'?" if hint else f"known keys: {', '.join(names)}"
+            out.append(Problem(key, f"unknown key ({tip})"))
+        elif kind == "missing":
+            out.append(Problem(key, "required key missing" + (" (expected vdyn = 1)" if key == "vdyn" else "")))
+        elif kind == "quantity":
+            expected = ctx.get("expected", "")
+            shown = "" if isinstance(err.get("input"), dict) else f"given {given(err.get('input'))}, "
+            out.append(Problem(key, f"{ctx.get('problem')} ({shown}expected {expected})"))
+        else:
+            expected = ctx.get("expected") or err["msg"]
+            if kind == "literal_error" and key == "vdyn":
+                expected = "1"
+            problem = _PLAIN.get(kind, err["msg"].lower())
+            out.append(Problem(key, f"{problem} (given {given(err.get('input'))}, expected {expected})"))
+    # a union reports the same key once per member; keep the first
+    seen: set[str] = set()
+    unique = []
+    for p in out:
+        if p.key not in seen:
+            seen.add(p.key)
+            unique.append(p)
+    return unique
+
+
+def validate_data(data: dict[str, Any], source: str) -> Spec:
+    try:
+        return Spec.model_validate(data)
+    except ValidationError as exc:
+        raise InputError(source, problems_from(exc)) from None
+
+
+def load_spec(source: str, overrides: list[str] | None = None) -> LoadedSpec:
+    """Read, parse, override and validate one spec. Raises :class:`InputError`."""
+    data = parse_toml(read_source(source), source)
+    data = apply_overrides(data, overrides or [], source)
+    return LoadedSpec(validate_data(data, source), source)
