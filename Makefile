@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install demo test lint clean
+.PHONY: install demo test lint clean docs
 
 install: $(STAMP)
 
@@ -28,3 +28,6 @@ test: install lint
 
 clean:
 	rm -rf $(VENV) build src/*.egg-info .pytest_cache .hypothesis
+
+docs: install
+	$(BIN)/python -m vdyn.spec.reference README.md

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Callable
-from enum import Enum
+from enum import StrEnum
 from typing import Annotated
 
 import typer
@@ -22,13 +22,13 @@ app = typer.Typer(
 )
 
 
-class Format(str, Enum):
+class Format(StrEnum):
     table = "table"
     csv = "csv"
     json = "json"
 
 
-class Units(str, Enum):
+class Units(StrEnum):
     si = "si"
     us = "us"
 
@@ -141,6 +141,8 @@ def main() -> None:
     try:
         app()
     except InputError as exc:
+        if debug:
+            raise
         _fail(exc.lines)
         sys.exit(2)
     except KeyboardInterrupt:

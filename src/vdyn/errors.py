@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 
 
@@ -39,7 +40,7 @@ class OptionError(InputError):
 def given(value: object) -> str:
     """Render an input value the way the user wrote it (TOML-ish)."""
     if isinstance(value, str):
-        return '"' + value.replace('"', '\\"') + '"'
+        return json.dumps(value, ensure_ascii=False)  # escapes newlines: one problem, one line
     if isinstance(value, bool):
         return "true" if value else "false"
     if isinstance(value, dict):

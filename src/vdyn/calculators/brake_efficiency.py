@@ -5,7 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 from vdyn import G0
-
 from vdyn.calculators.needs import Chassis, Needs
 from vdyn.physics import braking as phys
 from vdyn.result import Column, Result

@@ -7,6 +7,7 @@ Every failure becomes an :class:`InputError` whose lines follow the contract:
 from __future__ import annotations
 
 import difflib
+import json
 import re
 import sys
 import tomllib
@@ -131,7 +132,10 @@ def _dotted(loc: tuple[Any, ...]) -> str:
         if isinstance(part, int):
             out += f"[{part}]"
         else:
-            out += ("." if out else "") + str(part)
+            text = str(part)
+            if not re.fullmatch(r"[A-Za-z0-9_-]+", text):
+                text = json.dumps(text)  # TOML quoted key: keeps the line one line
+            out += ("." if out else "") + text
     return out
 
 
@@ -154,6 +158,19 @@ _PLAIN = {
 }
 
 
+_EXPECTED = {
+    "model_type": "a table",
+    "model_attributes_type": "a table",
+    "dict_type": "a table",
+    "string_type": "a string",
+    "list_type": "an array",
+    "tuple_type": "an array",
+    "float_type": "a number",
+    "float_parsing": "a number",
+    "int_type": "an integer",
+}
+
+
 def problems_from(exc: ValidationError) -> list[Problem]:
     out: list[Problem] = []
     for err in exc.errors(include_url=False):
@@ -166,17 +183,17 @@ def problems_from(exc: ValidationError) -> list[Problem]:
         if kind == "extra_forbidden":
             model = _model_at(loc)
             names = list(model.model_fields) if model else []
-            hint = difflib.get_close_matches(str(loc[-1]), names, n=1)
+            hint = difflib.get_close_matches(str(loc[-1]), names, n=1) if loc else []
             tip = f"did you mean '{hint[0]}'?" if hint else f"known keys: {', '.join(names)}"
             out.append(Problem(key, f"unknown key ({tip})"))
         elif kind == "missing":
             out.append(Problem(key, "required key missing" + (" (expected vdyn = 1)" if key == "vdyn" else "")))
         elif kind == "quantity":
             expected = ctx.get("expected", "")
-            shown = "" if isinstance(err.get("input"), dict) else f"given {given(err.get('input'))}, "
+            shown = "" if isinstance(err.get("input"), (dict, list, tuple)) else f"given {given(err.get('input'))}, "
             out.append(Problem(key, f"{ctx.get('problem')} ({shown}expected {expected})"))
         else:
-            expected = ctx.get("expected") or err["msg"]
+            expected = ctx.get("expected") or _EXPECTED.get(kind) or err["msg"]
             if kind == "literal_error" and key == "vdyn":
                 expected = "1"
             problem = _PLAIN.get(kind, err["msg"].lower())

@@ -9,11 +9,23 @@ from __future__ import annotations
 import math
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, WithJsonSchema, model_validator
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    WithJsonSchema,
+    field_validator,
+    model_validator,
+)
 from pydantic_core import PydanticCustomError
 
 from vdyn.errors import given
 from vdyn.quantities import DIMENSIONS, QuantityError, expected_text, to_si
+
+
+class Dim(str):
+    """Annotation marker: the physical dimension of a quantity field (for docs and schema)."""
 
 
 def _bounds_text(gt, ge, lt, le) -> str:
@@ -77,7 +89,9 @@ def Q(
                 schema[name] = v
     else:
         schema["anyOf"] = [{"type": "number"}, {"type": "string"}]
-    return Annotated[float, BeforeValidator(convert), WithJsonSchema(schema), Field(description=description)]
+    return Annotated[
+        float, BeforeValidator(convert), WithJsonSchema(schema), Field(description=description), Dim(dimension)
+    ]
 
 
 def _finite(value: Any) -> Any:
@@ -191,9 +205,9 @@ class TireParameters(Section):
     sliding_mu: Q("dimensionless", "Friction of a locked, sliding tyre (default 0.8 x mu)", gt=0, le=3) | None = None
     curves: list[Curve] | None = Field(None, description="table: measured lateral-force curves at several loads")
 
-    @model_validator(mode="after")
-    def _table_ascending(self):
-        t = self.cornering_stiffness_table
+    @field_validator("cornering_stiffness_table")
+    @classmethod
+    def _table_ascending(cls, t):
         if t is not None:
             if len(t) < 2:
                 raise PydanticCustomError(
@@ -203,7 +217,7 @@ class TireParameters(Section):
                 raise PydanticCustomError(
                     "quantity", "{problem}", {"problem": "loads not ascending", "expected": "strictly ascending loads"}
                 )
-        return self
+        return t
 
 
 class Tires(TireParameters):
@@ -248,12 +262,12 @@ Scalar = Annotated[float | int | str | bool, BeforeValidator(_finite)]
 
 class Check(Section):
     metric: str = Field(description="<command>.<summary key>, SI names, e.g. traction.max_acceleration_g")
-    min: Annotated[float, BeforeValidator(_finite)] | None = None
-    max: Annotated[float, BeforeValidator(_finite)] | None = None
-    value: Annotated[float, BeforeValidator(_finite)] | None = None
-    tolerance: Annotated[float, BeforeValidator(_finite)] | None = Field(None, ge=0)
-    rel_tolerance: Annotated[float, BeforeValidator(_finite)] | None = Field(None, ge=0)
-    equals: str | None = None
+    min: Annotated[float, BeforeValidator(_finite)] | None = Field(None, description="Pass if the metric is >= min (SI display units)")
+    max: Annotated[float, BeforeValidator(_finite)] | None = Field(None, description="Pass if the metric is <= max")
+    value: Annotated[float, BeforeValidator(_finite)] | None = Field(None, description="Expected value; with tolerance or rel_tolerance (default exact to 1e-9 relative)")
+    tolerance: Annotated[float, BeforeValidator(_finite)] | None = Field(None, ge=0, description="Absolute tolerance on value")
+    rel_tolerance: Annotated[float, BeforeValidator(_finite)] | None = Field(None, ge=0, description="Relative tolerance on value")
+    equals: str | None = Field(None, description="Expected string (e.g. steer_class, limit_behaviour)")
     options: dict[str, Scalar | list[Scalar]] = Field(default_factory=dict, description="Options passed to the calculator")
     spec: str | None = Field(None, description="Baseline files only: the spec path this check belongs to")
     vehicle: str | None = Field(None, description="Baseline files only: the vehicle name this check belongs to")

@@ -1,0 +1,93 @@
+"""The spec reference (README table) generated from the models, so docs cannot drift."""
+
+from __future__ import annotations
+
+import typing
+
+from pydantic import BaseModel
+from pydantic.fields import FieldInfo
+
+from vdyn.quantities import DIMENSIONS
+from vdyn.spec.models import Dim, Spec
+
+_SI_UNIT_TEXT = {
+    "length": "m", "force": "N", "mass": "kg", "axle_load": "N (or a mass: × g)", "angle": "rad",
+    "pressure": "Pa", "speed": "m/s", "acceleration": "m/s²", "area": "m²", "density": "kg/m³",
+    "inertia": "kg·m²", "roll_stiffness": "N·m/rad", "cornering_stiffness": "N/rad",
+    "compliance": "rad/N", "brake_gain": "N·m/Pa", "dimensionless": "—",
+}
+
+
+def _meta(field) -> tuple[str | None, str]:
+    """(dimension, description) of a field, looking inside ``Q(...) | None`` unions too."""
+    dim, desc = None, field.description or ""
+    metas = list(field.metadata)
+    for arg in typing.get_args(field.annotation):
+        metas += list(getattr(arg, "__metadata__", ()))
+    for meta in metas:
+        if isinstance(meta, Dim):
+            dim = str(meta)
+        elif isinstance(meta, FieldInfo) and meta.description and not desc:
+            desc = meta.description
+    return dim, desc
+
+
+def _submodel(annotation) -> type[BaseModel] | None:
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in typing.get_args(annotation):
+        found = _submodel(arg)
+        if found is not None:
+            return found
+    return None
+
+
+def rows(model: type[BaseModel] = Spec, prefix: str = "") -> list[tuple[str, str, str]]:
+    """(dotted key, unit, meaning) for every key of the format."""
+    out = []
+    for name, field in model.model_fields.items():
+        key = f"{prefix}{name}"
+        sub = _submodel(field.annotation)
+        dim, desc = _meta(field)
+        if sub is not None:
+            if name in ("front", "rear"):
+                out.append((f"[{key}]", "", desc))
+            elif name in ("checks", "curves"):
+                out.append((f"[[{key}]]", "", desc))
+                out += rows(sub, f"{key}[].")
+            else:
+                out += rows(sub, f"{key}.")
+            continue
+        unit = _SI_UNIT_TEXT.get(dim, "") if dim else ""
+        if dim and dim != "dimensionless":
+            unit = f"{DIMENSIONS[dim].noun} (bare: {unit})"
+        out.append((key, unit, desc))
+    return out
+
+
+def markdown() -> str:
+    lines = ["| key | unit | meaning |", "|---|---|---|"]
+    lines += [f"| `{k}` | {u} | {m} |" for k, u, m in rows()]
+    return "\n".join(lines)
+
+
+START, END = "<!-- spec-reference:start -->", "<!-- spec-reference:end -->"
+
+
+def update_readme(path: str) -> bool:
+    """Rewrite the generated block of ``path``; True if it changed."""
+    with open(path, encoding="utf-8") as fh:
+        text = fh.read()
+    head, _, rest = text.partition(START)
+    _, _, tail = rest.partition(END)
+    new = f"{head}{START}\n{markdown()}\n{END}{tail}"
+    if new != text:
+        with open(path, "w", encoding="utf-8") as fh:
+            fh.write(new)
+    return new != text
+
+
+if __name__ == "__main__":  # python -m vdyn.spec.reference README.md
+    import sys
+
+    print("updated" if update_readme(sys.argv[1] if len(sys.argv) > 1 else "README.md") else "unchanged")

@@ -1,0 +1,46 @@
+"""Shared fixtures: the installed console script, bundled vehicles, a hermetic cache dir."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+VEHICLES = ROOT / "vehicles"
+VDYN = Path(sys.executable).parent / "vdyn"
+
+G0 = 9.80665
+LBF = 4.4482216152605
+IN = 0.0254
+PSI = 6894.757293168361
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _hermetic_cache(tmp_path_factory):
+    os.environ["XDG_CACHE_HOME"] = str(tmp_path_factory.mktemp("cache"))
+    os.environ["NO_COLOR"] = "1"
+
+
+def vdyn(*args: str, stdin: str | bytes | None = None, check: bool = False) -> subprocess.CompletedProcess:
+    """Run the installed ``vdyn`` console script."""
+    assert VDYN.exists(), f"console script not installed at {VDYN}"
+    data = stdin.encode() if isinstance(stdin, str) else stdin
+    proc = subprocess.run([str(VDYN), *args], input=data, capture_output=True, timeout=60, cwd=ROOT)
+    proc.stdout = proc.stdout.decode()  # type: ignore[assignment]
+    proc.stderr = proc.stderr.decode()  # type: ignore[assignment]
+    if check:
+        assert proc.returncode == 0, proc.stderr
+    return proc
+
+
+def spec_text(**sections: dict) -> str:
+    """A minimal spec as TOML text from section dicts (values already TOML literals)."""
+    lines = ['vdyn = 1', 'name = "test car"']
+    for section, values in sections.items():
+        lines.append(f"[{section.replace('__', '.')}]")
+        lines += [f"{k} = {v}" for k, v in values.items()]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,152 @@
+"""End to end through the installed ``vdyn`` console script."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import subprocess
+import sys
+
+import pytest
+
+from conftest import LBF, VEHICLES, vdyn
+
+RWD = "vehicles/gillespie-rwd-sedan.toml"
+FWD = "vehicles/bma4723-fwd-car.toml"
+BRAKE = "vehicles/gillespie-brake-example.toml"
+ANSI = "\x1b["
+
+
+def test_version_and_help():
+    out = vdyn("--version", check=True).stdout
+    assert out.startswith("vdyn ")
+    for command in ("traction", "brake-efficiency", "validate"):
+        text = vdyn(command, "--help", check=True).stdout
+        assert "Example: vdyn" in text
+
+
+def test_traction_csv_is_plain_and_exact():
+    proc = vdyn("traction", RWD, "--format", "csv", check=True)
+    assert ANSI not in proc.stdout
+    rows = list(csv.DictReader(io.StringIO(proc.stdout)))
+    assert [r["configuration"] for r in rows] == ["rwd-solid-open", "rwd-locked", "fwd-solid-open", "fwd-locked", "awd"]
+    assert list(rows[0]) == ["configuration", "max_tractive_force_n", "max_acceleration_g", "drive_axle_load_n", "gradeability_pct"]
+    locked = 0.62 * 1850 / (1 - 0.62 * 21 / 108) * LBF  # Gillespie eq 2-24
+    assert float(rows[1]["max_tractive_force_n"]) == pytest.approx(locked, rel=1e-5)
+
+
+def test_traction_json_lines_one_per_spec():
+    proc = vdyn("traction", RWD, FWD, "-f", "json", check=True)
+    lines = proc.stdout.splitlines()
+    assert len(lines) == 2
+    first, second = (json.loads(line) for line in lines)
+    assert first["command"] == "traction" and first["source"] == RWD and first["units"] == "si"
+    assert first["vehicle"] == "Gillespie RWD sedan" and second["vehicle"] == "BMA4723 FWD car"
+    assert set(first["summary"]) >= {"configuration", "max_tractive_force_n", "max_acceleration_g", "mu"}
+    assert second["summary"]["configuration"] == "fwd-solid-open"
+    assert first["summary"]["max_acceleration_g"] == pytest.approx(0.3241, abs=1e-4)
+
+
+def test_us_units_change_values_and_suffixes():
+    si = json.loads(vdyn("traction", RWD, "-f", "json", check=True).stdout)
+    us = json.loads(vdyn("traction", RWD, "-f", "json", "--units", "us", check=True).stdout)
+    assert us["units"] == "us"
+    assert us["summary"]["max_tractive_force_lbf"] == pytest.approx(si["summary"]["max_tractive_force_n"] / LBF, rel=1e-5)
+    assert "drive_axle_load_lbf" in us["rows"][0]
+    brake = json.loads(vdyn("brake-efficiency", BRAKE, "-f", "json", "--units", "us", "--pressures", "100,400psi", check=True).stdout)
+    assert [r["front_pressure_psi"] for r in brake["rows"]] == pytest.approx([100, 400])
+    assert brake["rows"][1]["rear_pressure_psi"] == pytest.approx(323)
+
+
+def test_several_specs_csv_gets_a_vehicle_column():
+    proc = vdyn("traction", RWD, FWD, "--format", "csv", check=True)
+    rows = list(csv.reader(io.StringIO(proc.stdout)))
+    assert rows[0][0] == "vehicle" and len(rows) == 11
+    assert rows[1][0] == "Gillespie RWD sedan" and rows[-1][0] == "BMA4723 FWD car"
+
+
+def test_set_and_mu_options():
+    base = json.loads(vdyn("traction", RWD, "-f", "json", check=True).stdout)
+    changed = json.loads(vdyn("traction", RWD, "-f", "json", "--set", "road.mu=0.8", check=True).stdout)
+    assert changed["summary"]["mu"] == 0.8
+    assert changed["summary"]["max_tractive_force_n"] > base["summary"]["max_tractive_force_n"]
+    quoted = json.loads(vdyn("traction", RWD, "-f", "json", "--set", "mass.cg_height=0.6 m", check=True).stdout)
+    assert quoted["summary"]["max_tractive_force_n"] != base["summary"]["max_tractive_force_n"]
+    mu = json.loads(vdyn("traction", RWD, "-f", "json", "--set", "road.mu=0.8", "--mu", "0.5", check=True).stdout)
+    assert mu["summary"]["mu"] == 0.5
+
+
+def test_stdin_spec():
+    text = (VEHICLES / "gillespie-rwd-sedan.toml").read_text()
+    proc = vdyn("traction", "-", "-f", "json", stdin=text, check=True)
+    assert json.loads(proc.stdout)["source"] == "-"
+    proc = vdyn("brake-efficiency", "-", "-f", "csv", stdin=(VEHICLES / "gillespie-brake-example.toml").read_text(), check=True)
+    assert proc.stdout.startswith("front_pressure_kpa,rear_pressure_kpa,")
+
+
+def test_table_output_has_summary_and_rows():
+    out = vdyn("brake-efficiency", BRAKE, "--pressures", "100:700:100psi", "--units", "us", check=True).stdout
+    assert "first lockup axle" in out and "front" in out
+    assert "lockup pressure [psi]" in out and "691.8" in out
+
+
+@pytest.mark.parametrize(
+    ("args", "stdin", "expected"),
+    [
+        (("traction", "nope.toml"), None, "nope.toml: cannot read the file (No such file or directory)"),
+        (("traction", "-"), b"\x00\xff not toml [[[", "-: not a UTF-8 text file"),
+        (("traction", "-"), "vdyn = 1\nname = = 2\n", "-: TOML syntax error at line 2, column 8: Invalid value"),
+        (("traction", "-"), 'vdyn = 1\nname = "x"\n', "-: mass.front_axle_load: missing; traction needs it"),
+        (("traction", RWD, "--set", "mass.cg_height=3 kg"), None, f"{RWD}: mass.cg_height: wrong dimension"),
+        (("traction", RWD, "--set", "nonsense"), None, "--set: not KEY=VALUE"),
+        (("brake-efficiency", BRAKE, "--pressures", "1:x:3"), None, "vdyn: --pressures: not a range"),
+        (("brake-efficiency", BRAKE, "--pressures", "100:700:100 psx"), None, "vdyn: --pressures: unknown unit 'psx'"),
+        (("brake-efficiency", RWD), None, f"{RWD}: brakes.front_gain: missing; brake-efficiency needs it"),
+        (("traction", RWD, "--format", "xml"), None, "Invalid value"),
+    ],
+)
+def test_bad_input_exits_2_with_one_line_and_no_traceback(args, stdin, expected):
+    proc = vdyn(*args, stdin=stdin)
+    assert proc.returncode == 2, proc.stderr
+    assert expected in proc.stderr
+    assert "Traceback" not in proc.stderr + proc.stdout
+
+
+def test_missing_keys_are_listed_together():
+    proc = vdyn("brake-efficiency", "-", stdin='vdyn = 1\nname = "x"\n')
+    lines = proc.stderr.strip().splitlines()
+    assert proc.returncode == 2 and len(lines) >= 8
+    assert all(line.startswith("-: ") for line in lines)
+
+
+def test_one_bad_spec_does_not_hide_the_good_ones():
+    proc = vdyn("traction", RWD, "nope.toml", "-f", "json")
+    assert proc.returncode == 2
+    assert json.loads(proc.stdout)["vehicle"] == "Gillespie RWD sedan"
+
+
+def test_debug_shows_the_traceback():
+    proc = vdyn("traction", "nope.toml", "--debug")
+    assert proc.returncode != 0 and "Traceback" in proc.stderr
+
+
+def test_validate():
+    ok = vdyn("validate", RWD, FWD, BRAKE, check=True)
+    assert ok.stdout.count(": OK") == 3
+    bad = vdyn("validate", RWD, "-", stdin='vdyn = 1\nname = "x"\n[mass]\ncg_heigth = 1\n')
+    assert bad.returncode == 2
+    assert "-: mass.cg_heigth: unknown key (did you mean 'cg_height'?)" in bad.stderr
+    assert f"{RWD}: OK" in bad.stdout
+
+
+@pytest.mark.parametrize("command", ["traction", "brake-efficiency"])
+def test_heavy_modules_are_not_imported(command):
+    spec = RWD if command == "traction" else BRAKE
+    code = (
+        f"import sys; from vdyn.cli import main; sys.argv = ['vdyn', {command!r}, {spec!r}, '-f', 'csv']\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+        "print('HEAVY', sorted(m for m in ('scipy', 'matplotlib') if m in sys.modules), file=sys.stderr)"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=VEHICLES.parent)
+    assert "HEAVY []" in proc.stderr, proc.stderr
