@@ -118,7 +118,11 @@ def test_locking_never_loses_traction_and_awd_is_best(mu, s, h_l):
     for rear in (True, False):
         locked = phys.max_tractive_force(W, s * W, h_l, 1.0, mu, rear=rear)
         open_ = phys.max_tractive_force(W, s * W, h_l, 1.0, mu, rear=rear, shift=0.02)
-        assert open_ <= locked <= mu * W + 1e-9
+        if np.isfinite(locked):
+            assert open_ <= locked <= mu * W + 1e-9
+        else:  # front lifts: the rear axle would carry more than the whole car
+            assert rear
+            assert 1 - mu * h_l <= 0 or W - s * W - h_l * mu * s * W / (1 - mu * h_l) < 0
 
 
 def test_mu_option_overrides_road_mu():

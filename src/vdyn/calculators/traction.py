@@ -76,7 +76,7 @@ def traction(loaded: LoadedSpec, *, mu: float | None = None) -> Result:
             load = phys.dynamic_drive_axle_load(static, car.weight, car.cg_height, car.wheelbase, force, rear=rear)
             grade = phys.gradeability(static / car.weight, car.cg_height, car.wheelbase, mu, rear=rear, shift=shift, rolling_resistance=fr)
             if not math.isfinite(float(force)):
-                notes.append(f"{config}: the non-driven axle lifts before the traction limit (mu·h/L >= 1)")
+                notes.append(f"{config}: the front axle lifts before the rear tyres reach their traction limit")
         f = _finite(force)
         rows.append([config, f, None if f is None else f / car.weight * G0, _finite(load) if f is not None else None, _finite(grade)])
 

@@ -30,13 +30,19 @@ def max_tractive_force(weight, static_drive_load, cg_height, wheelbase, mu, *, r
 
     with the minus sign for a rear drive axle (load transfers onto it) and the plus sign for
     a front one; ``shift`` is :func:`drive_torque_shift` (0 when both wheels can use their
-    own traction limit). ``weight`` is unused but kept for a uniform signature.
-    Returns NaN where the denominator is not positive (the non-driven axle lifts first).
+    own traction limit).
+    Returns NaN where the front axle would lift before the rear tyres saturate (its dynamic
+    load W − W_s − (h/L)·F_x < 0): the limit is then pitch-over, not traction.
     """
+    mu = np.asarray(mu, dtype=float)
     sign = -1.0 if rear else 1.0
-    denom = 1.0 + sign * np.asarray(mu) * cg_height / wheelbase + 2.0 * np.asarray(mu) * shift
+    denom = 1.0 + sign * mu * cg_height / wheelbase + 2.0 * mu * shift
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(denom > 0, np.asarray(mu) * static_drive_load / denom, np.nan)
+        force = np.where(denom > 0, mu * static_drive_load / denom, np.nan)
+        if rear:
+            lift = weight - static_drive_load - cg_height / wheelbase * force < 0
+            force = np.where(lift, np.nan, force)
+    return force
 
 
 def dynamic_drive_axle_load(static_drive_load, weight, cg_height, wheelbase, tractive_force, *, rear):
@@ -67,4 +73,7 @@ def gradeability(static_drive_share, cg_height, wheelbase, mu, *, rear=None, shi
     sign = -1.0 if rear else 1.0
     denom = q + sign * mu * cg_height / wheelbase
     with np.errstate(divide="ignore", invalid="ignore"):
-        return np.where(denom > 0, (mu * static_drive_share - rolling_resistance * q) / denom, np.nan)
+        tan = np.where(denom > 0, (mu * static_drive_share - rolling_resistance * q) / denom, np.nan)
+        if rear:  # the front axle lifts on grades steeper than tan theta = (1 − s)·L/h
+            tan = np.where(tan > (1.0 - static_drive_share) * wheelbase / cg_height, np.nan, tan)
+    return tan
