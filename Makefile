@@ -19,6 +19,7 @@ demo: install
 	$(BIN)/vdyn traction vehicles/gillespie-rwd-sedan.toml
 	$(BIN)/vdyn traction vehicles/bma4723-fwd-car.toml --format csv
 	$(BIN)/vdyn brake-efficiency vehicles/gillespie-brake-example.toml --pressures 100:700:100psi --units us
+	$(BIN)/vdyn understeer vehicles/bma4723-course-car.toml vehicles/saab-9-3.toml --radius 220 --speeds 0:150:25
 
 lint: install
 	$(BIN)/ruff check src tests

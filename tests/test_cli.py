@@ -150,3 +150,45 @@ def test_heavy_modules_are_not_imported(command):
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=VEHICLES.parent)
     assert "HEAVY []" in proc.stderr, proc.stderr
+
+
+COURSE = "vehicles/bma4723-course-car.toml"
+SAAB = "vehicles/saab-9-3.toml"
+
+
+def test_understeer_several_specs_side_by_side_and_stacked():
+    table = vdyn("understeer", COURSE, SAAB, "--speeds", "0:100:50", check=True).stdout
+    assert "1 = BMA4723 cornering problem car" in table and "2 = SAAB 9-3" in " ".join(table.split())
+    assert "2: steer" in table and "oversteer" in table and "understeer" in table
+    rows = list(csv.DictReader(io.StringIO(vdyn("understeer", COURSE, SAAB, "--speeds", "0:100:50", "-f", "csv", check=True).stdout)))
+    assert [r["vehicle"] for r in rows] == ["BMA4723 cornering problem car"] * 3 + ["SAAB 9-3 (TME102 exam data)"] * 3
+    lines = vdyn("understeer", COURSE, SAAB, "-f", "json", check=True).stdout.splitlines()
+    summary = json.loads(lines[1])["summary"]
+    assert summary["steer_class"] == "understeer"
+    keys = {"understeer_gradient_deg_per_g", "steer_class", "characteristic_speed_kph", "critical_speed_kph",
+            "static_margin", "neutral_steer_point_behind_cg_m", "front_cornering_stiffness_n_per_deg",
+            "rear_cornering_stiffness_n_per_deg", "gradient_tires_deg_per_g", "gradient_camber_deg_per_g",
+            "gradient_roll_steer_deg_per_g", "gradient_load_transfer_deg_per_g",
+            "gradient_compliance_steer_deg_per_g", "gradient_aligning_torque_deg_per_g", "roll_gradient_deg_per_g"}
+    assert keys <= set(summary)
+    assert list(json.loads(lines[0])["rows"][0]) == [
+        "speed_kph", "steer_angle_deg", "ackermann_angle_deg", "lateral_acceleration_g",
+        "lateral_acceleration_gain_g_per_deg", "yaw_velocity_gain_per_s", "sideslip_angle_deg"]
+
+
+def test_understeer_options_with_units():
+    si = json.loads(vdyn("understeer", SAAB, "-f", "json", "--radius", "100 ft", "--speeds", "0,50 mph", check=True).stdout)
+    assert si["summary"]["radius_m"] == pytest.approx(30.48)
+    assert [r["speed_kph"] for r in si["rows"]] == pytest.approx([0, 80.4672])
+    us = json.loads(vdyn("understeer", SAAB, "-f", "json", "--units", "us", check=True).stdout)
+    assert us["summary"]["front_cornering_stiffness_lbf_per_deg"] == pytest.approx(
+        si["summary"]["front_cornering_stiffness_n_per_deg"] / LBF, rel=1e-5)
+    assert "speed_mph" in us["rows"][0]
+
+
+def test_understeer_plot(tmp_path):
+    out = tmp_path / "u.png"
+    vdyn("understeer", COURSE, SAAB, "--plot", str(out), "-f", "csv", check=True)
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    bad = vdyn("understeer", SAAB, "--plot", str(tmp_path / "u.gif"))
+    assert bad.returncode == 2 and "expected a .png or .svg file" in bad.stderr

@@ -47,7 +47,7 @@ def _fail(lines: list[str]) -> None:
 
 
 def run(specs: list[str], overrides: list[str] | None, fmt: Format, units: Units, debug: bool,
-        compute: Callable, prepare: Callable[[], dict] | None = None) -> None:
+        compute: Callable, prepare: Callable[[], dict] | None = None, plot: str | None = None) -> None:
     """Load each spec, run ``compute(loaded, **options)``, render all results; exit 2 on bad input."""
     from vdyn.render import render
     from vdyn.spec.loader import load_spec
@@ -67,6 +67,14 @@ def run(specs: list[str], overrides: list[str] | None, fmt: Format, units: Units
             _fail(exc.lines)
             bad = True
     render(results, fmt.value, units.value)
+    if plot and results:
+        from vdyn.plots import write_plot
+
+        try:
+            write_plot(results, plot, units.value)
+        except InputError as exc:
+            _fail(exc.lines)
+            raise typer.Exit(2) from None
     if bad:
         raise typer.Exit(2)
 
@@ -133,6 +141,32 @@ def brake_efficiency(
 
     run(specs, overrides, fmt, units, debug, compute,
         lambda: {"mu": mu, "pressures": parse_range(pressures, "pressure", "--pressures") if pressures else None})
+
+
+PlotOpt = Annotated[str | None, typer.Option("--plot", help="Write a figure (.png or .svg); needs the plot extra.", metavar="FILE")]
+RadiusOpt = Annotated[str | None, typer.Option("--radius", help='Turn radius, unit optional (default m), e.g. "100 ft".')]
+
+
+@app.command()
+def understeer(
+    specs: SpecsArg, fmt: FormatOpt = Format.table, units: UnitsOpt = Units.si, overrides: SetOpt = None,
+    debug: DebugOpt = False, plot: PlotOpt = None,
+    radius: RadiusOpt = None,
+    speeds: Annotated[str | None, typer.Option("--speeds", help="Speeds: list or START:STOP:STEP, unit optional (default km/h; default 0:200:10).")] = None,
+    ay: Annotated[str | None, typer.Option("--ay", help="Lateral acceleration for the load-transfer term (default 0.4 g).")] = None,
+) -> None:
+    """Linear steady-state cornering: understeer gradient and its budget, speeds, gains (Gillespie ch. 6).
+
+    Example: vdyn understeer vehicles/bma4723-course-car.toml vehicles/saab-9-3.toml --radius 220 --speeds 0:150:10
+    """
+    from vdyn.calculators.understeer import understeer as compute
+    from vdyn.options import parse_quantity, parse_range
+
+    run(specs, overrides, fmt, units, debug, compute, lambda: {
+        "radius": parse_quantity(radius, "length", "--radius") if radius else None,
+        "speeds": parse_range(speeds, "speed", "--speeds") if speeds else None,
+        "ay": parse_quantity(ay, "acceleration", "--ay") if ay else None,
+    }, plot=plot)
 
 
 def main() -> None:

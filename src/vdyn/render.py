@@ -119,6 +119,59 @@ def write_csv(results: list[Result], units: str, out: TextIO, err: TextIO | None
             (err or sys.stderr).write(f"note: {r.vehicle}: {note}\n")
 
 
+def _comparable(results: list[Result]) -> bool:
+    """Several specs of one side-by-side command over the same first column."""
+    if len(results) < 2 or not all(r.side_by_side and r.columns and not r.context for r in results):
+        return False
+    first = results[0]
+    return all(r.command == first.command and [row[0] for row in r.rows] == [row[0] for row in first.rows]
+               and [c.key() for c in r.columns] == [c.key() for c in first.columns] for r in results)
+
+
+def _fit(console, labels: list[str], columns: list[list[str]]) -> list[str]:
+    """Headers wrapped to their column's width, so no cell is ever truncated; the console is
+    widened past the terminal when the table needs it."""
+    import textwrap
+
+    out, total = [], 0
+    for label, col in zip(labels, columns, strict=True):
+        width = max([8, *(len(w) for w in label.split()), *(len(x) for x in col)])
+        out.append("\n".join(textwrap.wrap(label, width=width)) or label)
+        total += width + 3
+    console.width = max(console.width, total + 4)
+    return out
+
+
+def _write_side_by_side(console, results: list[Result], units: str) -> None:
+    from rich import box
+    from rich.markup import escape
+    from rich.table import Table
+
+    legend = ", ".join(f"{i} = {r.vehicle}" for i, r in enumerate(results, 1))
+    summary = Table(title=escape(f"{results[0].command}: {legend}"), box=box.SIMPLE_HEAVY, title_justify="left")
+    summary.add_column("")
+    for i in range(1, len(results) + 1):
+        summary.add_column(str(i), justify="right")
+    for j, (c, _) in enumerate(results[0].summary):
+        summary.add_row(escape(_label(c, units)), *(_pretty(c.display(r.summary[j][1], units)) for r in results))
+    console.print(summary)
+    lead, rest = results[0].columns[0], results[0].columns[1:]
+    labels = [_label(lead, units)] + [f"{i}: {_label(c, units)}" for i in range(1, len(results) + 1) for c in rest]
+    cells = [[_pretty(lead.display(row[0], units)) for row in results[0].rows]]
+    for r in results:
+        for j, c in enumerate(rest, 1):
+            cells.append([_pretty(c.display(row[j], units)) for row in r.rows])
+    table = Table(box=box.SIMPLE)
+    for label in _fit(console, labels, cells):
+        table.add_column(escape(label), justify="right")
+    for i in range(len(results[0].rows)):
+        table.add_row(*(escape(col[i]) for col in cells))
+    console.print(table)
+    for r in results:
+        for note in r.notes:
+            console.print(f"[dim]note: {escape(r.vehicle)}: {escape(note)}[/dim]")
+
+
 def write_table(results: list[Result], units: str, out: TextIO | None = None) -> None:
     from rich import box
     from rich.console import Console
@@ -126,14 +179,13 @@ def write_table(results: list[Result], units: str, out: TextIO | None = None) ->
     from rich.table import Table
 
     console = Console(file=out or sys.stdout, highlight=False)
+    if _comparable(results):
+        _write_side_by_side(console, results, units)
+        return
     for r in results:
-        if r.columns:  # never truncate a cell: widen past the terminal if the table needs it
-            cells = [[_pretty(c.display(v, units)) for c, v in zip(r.columns, row, strict=True)] for row in r.rows]
-            need = 0
-            for j, c in enumerate(r.columns):
-                words = max((len(w) for w in _label(c, units).split()), default=1)
-                need += max([words, *(len(row[j]) for row in cells)]) + 3
-            console.width = max(console.width, need + 2)
+        cells = [[_pretty(c.display(v, units)) for c, v in zip(r.columns, row, strict=True)] for row in r.rows]
+        by_column = [[row[j] for row in cells] for j in range(len(r.columns))]
+        headers = _fit(console, [_label(c, units) for c in r.columns], by_column)
         title = escape(f"{r.vehicle} — {r.command}")
         if r.context:
             title += escape("  (" + ", ".join(f"{_label(c, units)} = {_pretty(c.display(v, units))}" for c, v in r.context) + ")")
@@ -145,10 +197,8 @@ def write_table(results: list[Result], units: str, out: TextIO | None = None) ->
         console.print(summary)
         if r.columns:
             table = Table(box=box.SIMPLE, title=r.title or None, title_justify="left")
-            for j, c in enumerate(r.columns):
-                label = _label(c, units)
-                width = max([max(len(w) for w in label.split()), *(len(row[j]) for row in cells)])
-                table.add_column(escape(label), justify="left" if c.kind == "text" else "right", min_width=width)
+            for c, header in zip(r.columns, headers, strict=True):
+                table.add_column(escape(header), justify="left" if c.kind == "text" else "right")
             for row in cells:
                 table.add_row(*(escape(x) for x in row))
             console.print(table)

@@ -84,6 +84,7 @@ class Result:
     notes: list[str] = field(default_factory=list)  # reasons for nulls, assumptions
     title: str = ""
     context: list[tuple[Column, Any]] = field(default_factory=list)  # swept values, leading columns
+    side_by_side: bool = False  # several specs share the first column: one table, a column group each
 
     def summary_si(self) -> dict[str, Any]:
         """Summary keyed by SI names (the metric names ``check`` uses)."""

@@ -42,7 +42,6 @@ def traction(loaded: LoadedSpec, *, mu: float | None = None) -> Result:
     needs = Needs(loaded, "traction")
     car = Chassis(needs)
     mu = needs.mu(mu)
-    needs.get("driveline.driven")
     needs.check()
     spec = loaded.spec
 
@@ -81,8 +80,10 @@ def traction(loaded: LoadedSpec, *, mu: float | None = None) -> Result:
         rows.append([config, f, None if f is None else f / car.weight * G0, _finite(load) if f is not None else None, _finite(grade)])
 
     own = own_configuration(spec)
-    row = next(r for r in rows if r[0] == own)
-    if row[1] is None:
+    row = next((r for r in rows if r[0] == own), [own, None, None])
+    if own is None:
+        notes.append("the summary needs driveline.driven to know the spec's own configuration")
+    elif row[1] is None:
         notes.append(f"the spec's own configuration ({own}) could not be computed")
     summary = [
         (Column("configuration", "text"), own),

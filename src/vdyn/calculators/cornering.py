@@ -1,0 +1,116 @@
+"""What the cornering calculators share: axle loads, tyre stiffness per axle, roll and the
+lateral load-transfer model, gathered once from a spec (understeer, handling-diagram,
+combined-braking-envelope)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from vdyn.calculators.needs import Chassis, Needs
+from vdyn.physics import loads
+from vdyn.physics.tires import cornering_stiffness
+
+
+class AxleTires:
+    """The tyres of one axle as the spec gives them (per tyre)."""
+
+    def __init__(self, needs: Needs, axle: str):
+        self.axle = axle
+        self.table = needs.tire(axle, "cornering_stiffness_table", optional=True)
+        self.constant = needs.tire(axle, "cornering_stiffness", optional=True)
+        self.camber_stiffness = needs.tire(axle, "camber_stiffness", optional=True, default=0.0)
+        self.pneumatic_trail = needs.tire(axle, "pneumatic_trail", optional=True, default=0.0)
+        self.mu = needs.tire(axle, "mu", optional=True)
+
+    @property
+    def has_stiffness(self) -> bool:
+        return self.table is not None or self.constant is not None
+
+    def stiffness(self, load):
+        """Per-tyre cornering stiffness (N/rad) at per-tyre load; the table wins over the constant."""
+        if self.table is not None:
+            return cornering_stiffness(load, table=self.table)
+        return cornering_stiffness(load, constant=self.constant)
+
+
+class CorneringSetup:
+    """Axle loads, geometry, tyres, roll and lateral transfer for the cornering commands."""
+
+    def __init__(self, needs: Needs, *, require_stiffness: bool = True):
+        spec = needs.spec
+        self.car = Chassis(needs, cg_height=False)
+        self.cg_height = spec.mass.cg_height
+        self.front = AxleTires(needs, "front")
+        self.rear = AxleTires(needs, "rear")
+        if require_stiffness and not (self.front.has_stiffness and self.rear.has_stiffness):
+            needs.get("tires.cornering_stiffness")
+        s = spec.suspension
+        self.suspension = s
+        self.front_track = spec.geometry.front_track
+        self.rear_track = spec.geometry.rear_track
+        self.steering_stiffness = spec.steering.stiffness
+        self.notes: list[str] = []
+
+    # ---- derived -------------------------------------------------------------------------
+    @property
+    def front_load(self) -> float:
+        return self.car.front_static
+
+    @property
+    def rear_load(self) -> float:
+        return self.car.rear_static
+
+    def static_tire_stiffness(self) -> tuple[float, float]:
+        return float(self.front.stiffness(self.front_load / 2)), float(self.rear.stiffness(self.rear_load / 2))
+
+    @property
+    def h1(self) -> float | None:
+        """CG height above the roll axis."""
+        if self.cg_height is None:
+            return None
+        s = self.suspension
+        return self.cg_height - loads.roll_axis_height_at_cg(
+            s.front_roll_center_height, s.rear_roll_center_height, self.car.a, self.car.wheelbase
+        )
+
+    def roll_gradient(self) -> float | None:
+        """dφ/da_y in rad/(m/s²), or None (with a note) when the roll data are absent."""
+        s = self.suspension
+        absent = [k for k, v in (("mass.cg_height", self.cg_height), ("suspension.front_roll_stiffness", s.front_roll_stiffness),
+                                 ("suspension.rear_roll_stiffness", s.rear_roll_stiffness)) if v is None]
+        if absent:
+            return None
+        g = float(loads.roll_gradient(self.car.weight, self.h1, s.front_roll_stiffness, s.rear_roll_stiffness))
+        if not math.isfinite(g):
+            self.notes.append("roll stiffness is less than W·h1: the body has no steady roll angle")
+            return None
+        return g
+
+    def transfer_model(self) -> str | None:
+        """'roll' (roll stiffness split and roll centres), 'share' or None (no transfer known)."""
+        s = self.suspension
+        if None in (self.cg_height, self.front_track, self.rear_track):
+            return None
+        if s.front_roll_stiffness is not None and s.rear_roll_stiffness is not None and self.roll_gradient() is not None:
+            return "roll"
+        if s.lateral_transfer_front_share is not None:
+            return "share"
+        return None
+
+    def lateral_transfer(self, ay):
+        """Per-wheel lateral load transfer (front, rear) at lateral acceleration ``ay`` (m/s²)."""
+        model = self.transfer_model()
+        s = self.suspension
+        if model == "roll":
+            return loads.lateral_transfer_roll(
+                ay, self.front_load, self.rear_load, self.front_track, self.rear_track,
+                s.front_roll_center_height, s.rear_roll_center_height, self.roll_gradient(),
+                s.front_roll_stiffness, s.rear_roll_stiffness,
+            )
+        if model == "share":
+            return loads.lateral_transfer_share(ay, self.car.weight, self.cg_height, self.front_track,
+                                                self.rear_track, s.lateral_transfer_front_share)
+        zero = np.zeros_like(np.asarray(ay, dtype=float))
+        return zero, zero

@@ -1,0 +1,131 @@
+"""``vdyn understeer``: linear steady-state cornering and the understeer budget."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from vdyn import G0
+from vdyn.calculators.cornering import CorneringSetup
+from vdyn.calculators.needs import Needs
+from vdyn.physics import understeer as phys
+from vdyn.result import Column, Result
+from vdyn.spec.loader import LoadedSpec
+
+DEFAULT_SPEEDS = [v / 3.6 for v in range(0, 201, 10)]  # 0:200:10 km/h
+DEFAULT_RADIUS = 100.0  # m
+DEFAULT_AY = 0.4 * G0  # reference lateral acceleration of the load-transfer term
+NEUTRAL_TOLERANCE = 1e-9 * np.pi / 180 / G0  # |K| < 1e-9 deg/g is neutral
+
+COLUMNS = [
+    Column("speed", "speed"),
+    Column("steer_angle", "angle"),
+    Column("ackermann_angle", "angle"),
+    Column("lateral_acceleration", "acceleration"),
+    Column("lateral_acceleration_gain", "accel_gain"),
+    Column("yaw_velocity_gain", "rate_gain"),
+    Column("sideslip_angle", "angle"),
+]
+
+
+def budget(setup: CorneringSetup, ay_ref: float) -> dict[str, float]:
+    """Every understeer contribution (rad/(m/s²)) and the roll gradient for one spec."""
+    s = setup.suspension
+    cf, cr = setup.static_tire_stiffness()
+    wf, wr = setup.front_load, setup.rear_load
+    roll = setup.roll_gradient()
+    uses_roll = any(v != 0 for v in (s.front_roll_steer, s.rear_roll_steer, s.front_camber_per_roll, s.rear_camber_per_roll))
+    if roll is None and uses_roll:
+        setup.notes.append("roll steer / camber terms are 0: the roll gradient needs mass.cg_height and both roll stiffnesses")
+    phi = roll or 0.0
+
+    k_llt = 0.0
+    tables = setup.front.table is not None or setup.rear.table is not None
+    if tables:
+        if setup.transfer_model() is None:
+            setup.notes.append("load-transfer term is 0: it needs mass.cg_height, both tracks and roll stiffnesses "
+                               "or suspension.lateral_transfer_front_share")
+        else:
+            dff, dfr = (float(x) for x in setup.lateral_transfer(ay_ref))
+            if dff >= wf / 2 or dfr >= wr / 2:
+                setup.notes.append("an inner wheel lifts at the --ay of the load-transfer term")
+            front = phys.gradient_load_transfer(wf, cf, setup.front.stiffness(wf / 2 + dff), setup.front.stiffness(wf / 2 - dff))
+            rear = phys.gradient_load_transfer(wr, cr, setup.rear.stiffness(wr / 2 + dfr), setup.rear.stiffness(wr / 2 - dfr))
+            k_llt = float(front - rear)
+
+    k_at = 0.0
+    if setup.front.pneumatic_trail:
+        if setup.steering_stiffness is None:
+            setup.notes.append("aligning-torque term is 0: it needs steering.stiffness")
+        else:
+            k_at = phys.gradient_aligning_torque(wf, setup.front.pneumatic_trail, setup.steering_stiffness)
+
+    terms = {
+        "tires": phys.gradient_tires(wf, wr, 2 * cf, 2 * cr),
+        "camber": phys.gradient_camber(setup.front.camber_stiffness / cf, setup.rear.camber_stiffness / cr,
+                                       s.front_camber_per_roll, s.rear_camber_per_roll, phi),
+        "roll_steer": phys.gradient_roll_steer(s.front_roll_steer, s.rear_roll_steer, phi),
+        "load_transfer": k_llt,
+        "compliance_steer": phys.gradient_compliance_steer(s.front_compliance_steer, s.rear_compliance_steer, wf, wr),
+        "aligning_torque": k_at,
+    }
+    return {k: float(v) for k, v in terms.items()} | {"_roll": roll, "_cf": cf, "_cr": cr}
+
+
+def understeer(loaded: LoadedSpec, *, radius: float | None = None, speeds: list[float] | None = None,
+               ay: float | None = None) -> Result:
+    needs = Needs(loaded, "understeer")
+    setup = CorneringSetup(needs)
+    needs.check()
+    radius = radius or DEFAULT_RADIUS
+    v = np.asarray(speeds if speeds is not None else DEFAULT_SPEEDS, dtype=float)
+    terms = budget(setup, ay if ay is not None else DEFAULT_AY)
+    roll, cf, cr = terms.pop("_roll"), terms.pop("_cf"), terms.pop("_cr")
+    k = sum(terms.values())
+    car = setup.car
+    L = car.wheelbase
+
+    if abs(k) < NEUTRAL_TOLERANCE:
+        steer_class, k_class = "neutral", 0.0
+    else:
+        steer_class, k_class = ("understeer" if k > 0 else "oversteer"), k
+    v_char = phys.characteristic_speed(L, k_class)
+    v_crit = phys.critical_speed(L, k_class)
+    e = phys.neutral_steer_point_behind_cg(car.a, car.b, 2 * cf, 2 * cr)
+
+    ay_rows = v**2 / radius
+    a_gain = phys.lateral_acceleration_gain(v, L, k)
+    r_gain = phys.yaw_velocity_gain(v, L, k)
+    if np.any(~np.isfinite(a_gain)):
+        setup.notes.append("gains are empty at and above the critical speed (no stable steady state)")
+    rows = [
+        [float(v[i]), float(phys.steer_angle(L, radius, k, ay_rows[i])), L / radius, float(ay_rows[i]),
+         _num(a_gain[i]), _num(r_gain[i]), float(phys.sideslip_angle(v[i], radius, car.b, setup.rear_load, 2 * cr))]
+        for i in range(v.size)
+    ]
+    if setup.front_track is not None:
+        inner, outer = phys.ackermann_wheel_angles(L, radius, setup.front_track)
+    else:
+        inner = outer = None
+        setup.notes.append("Ackermann wheel angles need geometry.front_track")
+
+    summary = [
+        (Column("understeer_gradient", "gradient"), k),
+        (Column("steer_class", "text"), steer_class),
+        (Column("characteristic_speed", "speed"), v_char),
+        (Column("critical_speed", "speed"), v_crit),
+        (Column("static_margin"), e / L),
+        (Column("neutral_steer_point_behind_cg", "length"), e),
+        (Column("front_cornering_stiffness", "cornering_stiffness"), cf),
+        (Column("rear_cornering_stiffness", "cornering_stiffness"), cr),
+        *[(Column(f"gradient_{name}", "gradient"), value) for name, value in terms.items()],
+        (Column("roll_gradient", "gradient"), roll),
+        (Column("radius", "length"), radius),
+        (Column("ackermann_inner_angle", "angle"), inner),
+        (Column("ackermann_outer_angle", "angle"), outer),
+    ]
+    return Result("understeer", loaded.spec.name, loaded.source, summary, COLUMNS, rows, setup.notes, side_by_side=True)
+
+
+def _num(x) -> float | None:
+    x = float(x)
+    return x if np.isfinite(x) else None

@@ -1,0 +1,62 @@
+"""Figures (``--plot FILE``). matplotlib is imported only here, only when a plot is asked for."""
+
+from __future__ import annotations
+
+import os
+
+from vdyn.errors import InputError, Problem
+from vdyn.result import Result
+
+
+def pyplot():
+    """matplotlib.pyplot on the non-interactive Agg backend, or a clear error without the extra."""
+    try:
+        import matplotlib
+    except ImportError:
+        raise InputError("--plot", [Problem("", "needs matplotlib (install the plot extra: pip install 'vdyn[plot]')")]) from None
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def column(result: Result, name: str, units: str) -> list:
+    j = [c.name for c in result.columns].index(name)
+    c = result.columns[j]
+    return [c.display(row[j], units) for row in result.rows]
+
+
+def summary_value(result: Result, name: str, units: str):
+    for c, v in result.summary:
+        if c.name == name:
+            return c.display(v, units)
+    return None
+
+
+def axis_label(result: Result, name: str, units: str) -> str:
+    from vdyn.render import _label
+
+    return _label(next(c for c in [*result.columns, *(c for c, _ in result.summary)] if c.name == name), units)
+
+
+def write_plot(results: list[Result], path: str, units: str) -> None:
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in (".png", ".svg"):
+        raise InputError("--plot", [Problem("", f"unsupported file type (given {path!r}, expected a .png or .svg file)")])
+    command = results[0].command
+    if command == "understeer":
+        from vdyn.plots.understeer import figure
+    elif command == "handling-diagram":
+        from vdyn.plots.handling import figure
+    elif command == "combined-braking-envelope":
+        from vdyn.plots.envelope import figure
+    else:
+        raise InputError("--plot", [Problem("", f"{command} has no figure")])
+    plt = pyplot()
+    fig = figure(plt, results, units)
+    try:
+        fig.savefig(path, dpi=120)
+    except OSError as exc:
+        raise InputError("--plot", [Problem("", f"cannot write {path} ({exc.strerror or exc})")]) from None
+    finally:
+        plt.close(fig)
