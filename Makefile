@@ -4,7 +4,7 @@ VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 
-.PHONY: install demo test lint clean docs
+.PHONY: install compile demo test lint clean docs
 
 install: $(STAMP)
 
@@ -14,17 +14,23 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install --quiet -e '.[dev,plot]'
 	touch $(STAMP)
 
-demo: install
+# Byte-compile the sources: with PYTHONDONTWRITEBYTECODE set (as on this machine) an editable
+# install would otherwise recompile every module on every run (~0.1 s per command).
+compile: install
+	@$(BIN)/python -m compileall -q src
+
+demo: compile
 	$(BIN)/vdyn validate vehicles/*.toml
 	$(BIN)/vdyn traction vehicles/gillespie-rwd-sedan.toml
 	$(BIN)/vdyn traction vehicles/bma4723-fwd-car.toml --format csv
 	$(BIN)/vdyn brake-efficiency vehicles/gillespie-brake-example.toml --pressures 100:700:100psi --units us
 	$(BIN)/vdyn understeer vehicles/bma4723-course-car.toml vehicles/saab-9-3.toml --radius 220 --speeds 0:150:25
+	$(BIN)/vdyn handling-diagram vehicles/saab-9-3.toml --ay 0:1:0.1
 
 lint: install
 	$(BIN)/ruff check src tests
 
-test: install lint
+test: compile lint
 	$(BIN)/python -m pytest
 
 clean:

@@ -192,3 +192,33 @@ def test_understeer_plot(tmp_path):
     assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     bad = vdyn("understeer", SAAB, "--plot", str(tmp_path / "u.gif"))
     assert bad.returncode == 2 and "expected a .png or .svg file" in bad.stderr
+
+
+LR314 = "vehicles/rrl-lr314-saloon.toml"
+
+
+def test_handling_diagram_outputs():
+    obj = json.loads(vdyn("handling-diagram", SAAB, "-f", "json", check=True).stdout)
+    assert set(obj["summary"]) >= {"max_lateral_acceleration_g", "limit_axle", "limit_behaviour",
+                                   "linear_understeer_gradient_deg_per_g"}
+    assert set(obj["rows"][0]) >= {"lateral_acceleration_g", "front_slip_angle_deg", "rear_slip_angle_deg",
+                                   "slip_angle_difference_deg", "understeer_gradient_deg_per_g",
+                                   "critical_speed_kph", "steer_angle_deg", "stable"}
+    assert obj["rows"][1]["lateral_acceleration_g"] == pytest.approx(0.02)
+    psi = list(csv.DictReader(io.StringIO(vdyn("handling-diagram", SAAB, "--table", "psi", "-f", "csv", check=True).stdout)))
+    assert list(psi[0]) == ["slip_angle_deg", "front_psi", "rear_psi"]
+    speed = json.loads(vdyn("handling-diagram", SAAB, "-f", "json", "--speed", "80 km/h", "--ay", "0.2,0.4", check=True).stdout)
+    assert speed["rows"][0]["radius_m"] == pytest.approx((80 / 3.6) ** 2 / (0.2 * 9.80665), rel=1e-5)
+    both = vdyn("handling-diagram", SAAB, "--speed", "80", "--radius", "50")
+    assert both.returncode == 2 and "--radius or --speed" in both.stderr
+
+
+def test_handling_diagram_plot_and_speed(tmp_path):
+    import time
+
+    out = tmp_path / "psi.svg"
+    vdyn("handling-diagram", SAAB, LR314, "--plot", str(out), "-f", "csv", check=True)
+    assert out.read_text().lstrip().startswith("<?xml")
+    start = time.perf_counter()
+    vdyn("handling-diagram", LR314, "-f", "csv", check=True)
+    assert time.perf_counter() - start < 3.0  # generous for CI; the note reports the real figure

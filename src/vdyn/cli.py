@@ -169,6 +169,37 @@ def understeer(
     }, plot=plot)
 
 
+class PsiTable(StrEnum):
+    handling = "handling"
+    psi = "psi"
+
+
+@app.command("handling-diagram")
+def handling_diagram(
+    specs: SpecsArg, fmt: FormatOpt = Format.table, units: UnitsOpt = Units.si, overrides: SetOpt = None,
+    mu: MuOpt = None, debug: DebugOpt = False, plot: PlotOpt = None, radius: RadiusOpt = None,
+    speed: Annotated[str | None, typer.Option("--speed", help='Constant speed instead of a radius, unit optional (default km/h), e.g. 80mph.')] = None,
+    ay: Annotated[str | None, typer.Option("--ay", help="Lateral-acceleration levels: list or START:STOP:STEP (default g; default 0.02 g steps to the limit).")] = None,
+    table: Annotated[PsiTable, typer.Option("--table", help="Rows: the handling table, or the psi–alpha curves.")] = PsiTable.handling,
+) -> None:
+    """Non-linear steady-state handling: psi–alpha curves, limit, plough or spin (Harris & Riley LR 314 §3).
+
+    Example: vdyn handling-diagram vehicles/saab-9-3.toml --radius 100 --plot psi.png
+    """
+    from vdyn.calculators.handling import handling_diagram as compute
+    from vdyn.errors import OptionError
+    from vdyn.options import parse_quantity, parse_range
+
+    def options():
+        if radius and speed:
+            raise OptionError("--speed", "give --radius or --speed, not both")
+        return {"mu": mu, "radius": parse_quantity(radius, "length", "--radius") if radius else None,
+                "speed": parse_quantity(speed, "speed", "--speed") if speed else None,
+                "levels": parse_range(ay, "acceleration", "--ay") if ay else None, "table": table.value}
+
+    run(specs, overrides, fmt, units, debug, compute, options, plot=plot)
+
+
 def main() -> None:
     """Console-script entry point: no tracebacks for bad input unless --debug."""
     debug = "--debug" in sys.argv

@@ -85,6 +85,7 @@ class Result:
     title: str = ""
     context: list[tuple[Column, Any]] = field(default_factory=list)  # swept values, leading columns
     side_by_side: bool = False  # several specs share the first column: one table, a column group each
+    plot_data: dict[str, Any] = field(default_factory=dict)  # SI arrays for --plot, never rendered
 
     def summary_si(self) -> dict[str, Any]:
         """Summary keyed by SI names (the metric names ``check`` uses)."""

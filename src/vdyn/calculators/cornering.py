@@ -10,7 +10,17 @@ import numpy as np
 
 from vdyn.calculators.needs import Chassis, Needs
 from vdyn.physics import loads
+from vdyn.physics.tire_models import (
+    DEFAULT_CURVATURE,
+    DEFAULT_LOAD_SENSITIVITY,
+    DEFAULT_LONGITUDINAL_SHAPE,
+    DEFAULT_SHAPE,
+    Tyre,
+)
 from vdyn.physics.tires import cornering_stiffness
+
+TIRE_KEYS = ("model", "mu", "cornering_stiffness", "cornering_stiffness_table", "nominal_load", "load_sensitivity",
+             "shape", "curvature", "camber_stiffness", "longitudinal_stiffness", "longitudinal_shape", "sliding_mu", "curves")
 
 
 class AxleTires:
@@ -23,15 +33,40 @@ class AxleTires:
         self.camber_stiffness = needs.tire(axle, "camber_stiffness", optional=True, default=0.0)
         self.pneumatic_trail = needs.tire(axle, "pneumatic_trail", optional=True, default=0.0)
         self.mu = needs.tire(axle, "mu", optional=True)
+        self.params = {k: needs.tire(axle, k, optional=True) for k in TIRE_KEYS}
+
+    def model(self, *, road_mu: float | None, static_load: float) -> Tyre:
+        """The force model of these tyres (per tyre), defaults filled in."""
+        p = self.params
+        curves = sorted(((c.load, np.asarray(c.slip_angle), np.asarray(c.lateral_force)) for c in p["curves"] or []),
+                        key=lambda c: c[0])
+        return Tyre(
+            model=p["model"] or "linear",
+            mu=p["mu"] or road_mu or 1.0,
+            stiffness_constant=p["cornering_stiffness"],
+            stiffness_table=p["cornering_stiffness_table"],
+            nominal_load=p["nominal_load"] or static_load,
+            load_sensitivity=DEFAULT_LOAD_SENSITIVITY if p["load_sensitivity"] is None else p["load_sensitivity"],
+            shape=p["shape"] or DEFAULT_SHAPE,
+            curvature=DEFAULT_CURVATURE if p["curvature"] is None else p["curvature"],
+            camber_stiffness=p["camber_stiffness"] or 0.0,
+            longitudinal_stiffness=p["longitudinal_stiffness"],
+            longitudinal_shape=p["longitudinal_shape"] or DEFAULT_LONGITUDINAL_SHAPE,
+            sliding_mu=p["sliding_mu"],
+            curves=curves,
+        )
 
     @property
     def has_stiffness(self) -> bool:
-        return self.table is not None or self.constant is not None
+        return self.table is not None or self.constant is not None or bool(self.params["curves"])
 
     def stiffness(self, load):
-        """Per-tyre cornering stiffness (N/rad) at per-tyre load; the table wins over the constant."""
+        """Per-tyre cornering stiffness (N/rad) at per-tyre load; the table wins over the constant,
+        and measured curves give their initial slope when neither is given."""
         if self.table is not None:
             return cornering_stiffness(load, table=self.table)
+        if self.constant is None and self.params["curves"]:
+            return self.model(road_mu=None, static_load=float(np.mean(load)))._table_slope(load)
         return cornering_stiffness(load, constant=self.constant)
 
 
@@ -77,6 +112,11 @@ class CorneringSetup:
 
     def roll_gradient(self) -> float | None:
         """dφ/da_y in rad/(m/s²), or None (with a note) when the roll data are absent."""
+        if not hasattr(self, "_roll"):
+            self._roll = self._roll_gradient()
+        return self._roll
+
+    def _roll_gradient(self) -> float | None:
         s = self.suspension
         absent = [k for k, v in (("mass.cg_height", self.cg_height), ("suspension.front_roll_stiffness", s.front_roll_stiffness),
                                  ("suspension.rear_roll_stiffness", s.rear_roll_stiffness)) if v is None]

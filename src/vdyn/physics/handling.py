@@ -1,0 +1,134 @@
+"""Non-linear steady-state handling: Harris & Riley's psi–alpha method (RRL LR 314, section 3).
+
+psi_F(alpha) = front axle side force / static front axle load (eq. 3), likewise psi_R; in a
+steady turn psi_F = psi_R = a_y/g (eq. 4). Solvers work on whole grids of slip angle and
+lateral-acceleration level at once (numpy broadcasting), then refine by vectorised
+bisection — no per-point scipy calls.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+#: psi(alpha, y) -> psi, broadcasting alpha (rad) against level y (a_y/g)
+PsiFunction = Callable[[np.ndarray, np.ndarray], np.ndarray]
+
+ALPHA_MAX = np.radians(30.0)  # the small-angle theory ends well before this
+ALPHA_GRID = np.linspace(0.0, ALPHA_MAX, 601)  # 0.05 deg steps: brackets only, bisection refines
+
+
+def rising_branch_slip(psi: PsiFunction, levels, *, grid=ALPHA_GRID, iterations: int = 32):
+    """Slip angle where psi(alpha, y) first reaches y, searching up from alpha = 0.
+
+    The first crossing on the grid brackets the root; bisection then refines every level at
+    once. Returns NaN for levels the curve never reaches (beyond the axle's limit).
+    """
+    y = np.atleast_1d(np.asarray(levels, dtype=float))
+    values = psi(grid[None, :], y[:, None])
+    reached = values >= y[:, None]
+    reached[:, 0] |= y <= 0
+    ok = reached.any(axis=1)
+    j = np.argmax(reached, axis=1)
+    lo = grid[np.maximum(j - 1, 0)]
+    hi = grid[j]
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        up = psi(mid, y) >= y
+        hi = np.where(up, mid, hi)
+        lo = np.where(up, lo, mid)
+    alpha = np.where(j == 0, 0.0, 0.5 * (lo + hi))
+    return np.where(ok, alpha, np.nan)
+
+
+def peak_psi(psi: PsiFunction, levels, *, grid=ALPHA_GRID, iterations: int = 40):
+    """The highest psi each curve reaches, per level: the grid maximum, refined by a
+    vectorised golden-section search between its neighbours (never above the true peak)."""
+    y = np.atleast_1d(np.asarray(levels, dtype=float))
+    values = psi(grid[None, :], y[:, None])
+    i = np.argmax(values, axis=1)
+    a = grid[np.maximum(i - 1, 0)]
+    b = grid[np.minimum(i + 1, grid.size - 1)]
+    ratio = (np.sqrt(5.0) - 1.0) / 2.0
+    c, d = b - ratio * (b - a), a + ratio * (b - a)
+    fc, fd = psi(c, y), psi(d, y)
+    for _ in range(iterations):
+        left = fc > fd
+        b = np.where(left, d, b)
+        a = np.where(left, a, c)
+        d_new = np.where(left, c, a + ratio * (b - a))
+        c_new = np.where(left, b - ratio * (b - a), d)
+        fc_new = np.where(left, psi(c_new, y), fd)
+        fd = np.where(left, fc, psi(d_new, y))
+        fc, c, d = fc_new, c_new, d_new
+    return np.maximum(values[np.arange(y.size), i], np.maximum(fc, fd))
+
+
+def first_failure(ok: Callable[[np.ndarray], np.ndarray], lo: float, hi: float, *, steps: int = 200,
+                  rounds: int = 5, refine: int = 48) -> float | None:
+    """The last level in [lo, hi] before the vectorised predicate ``ok`` turns false, or None.
+
+    Scans a grid of levels in one call, then narrows the first bracket by scanning it again
+    with ``refine`` points per round (one vectorised call each): about 1e-9 of the range.
+    """
+    grid = np.linspace(lo, hi, steps + 1)
+    bad = np.nonzero(~ok(grid))[0]
+    if bad.size == 0:
+        return None
+    k = int(bad[0])
+    if k == 0:
+        return float(grid[0])
+    a, b = grid[k - 1], grid[k]
+    for _ in range(rounds):
+        inner = np.linspace(a, b, refine + 2)[1:-1]
+        fails = np.nonzero(~ok(inner))[0]
+        if fails.size == 0:
+            a = inner[-1]
+        else:
+            j = int(fails[0])
+            a, b = (inner[j - 1] if j > 0 else a), inner[j]
+    return float(a)  # the last level that still passes
+
+
+def slopes(alpha_of: Callable[[np.ndarray], np.ndarray], levels, delta: float = 1e-4):
+    """d(alpha)/d(psi) along the solution, central differences (one-sided at the ends)."""
+    y = np.asarray(levels, dtype=float)
+    up = alpha_of(y + delta)
+    down = alpha_of(np.maximum(y - delta, 0.0))
+    mid = alpha_of(y)
+    span_down = y - np.maximum(y - delta, 0.0)
+    central = (up - down) / (delta + span_down)
+    backward = np.where(span_down > 0, (mid - down) / np.where(span_down > 0, span_down, 1.0), np.nan)
+    return np.where(np.isfinite(up), central, backward)
+
+
+def critical_speed_squared(wheelbase, dadpsi_front, dadpsi_rear, g=9.80665):
+    """V_c² = g·L / ((dα/dψ)_R − (dα/dψ)_F) (eq. 13) where positive (local oversteer), else NaN."""
+    denom = np.asarray(dadpsi_rear) - np.asarray(dadpsi_front)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return np.where(denom > 0, g * wheelbase / denom, np.nan)
+
+
+def stability_margins(a, b, k, wheelbase, speed_squared, dadpsi_front, dadpsi_rear, g=9.80665):
+    """The two stability conditions of LR 314 appendix 6.2 (eqs 16–17 of the main text).
+
+    From the 2-DOF perturbation equations at constant speed and steer, with axle slopes
+    psi' = dψ/dα (derived here again because the OCR of eqs 21–22 is garbled)::
+
+        S1 = (k² + a²)·b·psi'_F + (k² + b²)·a·psi'_R                > 0   (16)
+        S2 = g·L·psi'_F·psi'_R / V² − psi'_F + psi'_R               > 0   (17)
+
+    For positive slopes S2 > 0 is eq. 17, (dα/dψ)_F − (dα/dψ)_R + g·L/V² > 0. ``k`` may
+    be None: on the rising branch both slopes are positive and S1 holds for any k.
+    Returns (S1, S2) with S1 = +1 where it cannot be evaluated but must hold.
+    """
+    with np.errstate(divide="ignore", invalid="ignore"):
+        pf = 1.0 / np.asarray(dadpsi_front)
+        pr = 1.0 / np.asarray(dadpsi_rear)
+        if k is None:
+            s1 = np.where((pf > 0) & (pr > 0), 1.0, np.nan)
+        else:
+            s1 = (k**2 + a**2) * b * pf + (k**2 + b**2) * a * pr
+        s2 = g * wheelbase * pf * pr / np.asarray(speed_squared) - pf + pr
+    return s1, s2

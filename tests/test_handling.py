@@ -1,0 +1,165 @@
+"""Non-linear steady-state handling (Harris & Riley, RRL LR 314 §3 and appendix 6.2)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from conftest import G0, VEHICLES, spec_text
+from test_understeer import from_text
+from vdyn.calculators.handling import handling_diagram
+from vdyn.calculators.understeer import understeer
+from vdyn.physics.tire_models import Tyre
+from vdyn.spec.loader import load_spec
+
+DEG = math.pi / 180
+
+
+def linear_car(cf=80000.0, cr=90000.0, mu_f=0.9, mu_r=0.9, extra=None, **sections):
+    text = spec_text(
+        mass={"front_axle_load": 8000, "rear_axle_load": 6000, "yaw_radius_of_gyration": 1.2},
+        geometry={"wheelbase": 2.7},
+        tires__front={"cornering_stiffness": cf, "mu": mu_f},
+        tires__rear={"cornering_stiffness": cr, "mu": mu_r},
+        **sections,
+    )
+    return from_text(text, extra)
+
+
+def rows(result):
+    keys = [c.key() for c in result.columns]
+    return [dict(zip(keys, r, strict=True)) for r in result.rows]
+
+
+def test_linear_tyres_follow_k_times_ay_below_saturation():
+    car = linear_car()
+    K = (8000 / 160000 - 6000 / 180000) / G0  # rad per m/s^2
+    for row in rows(handling_diagram(car, levels=[0.1 * G0, 0.3 * G0, 0.6 * G0])):
+        assert row["slip_angle_difference_deg"] == pytest.approx(K * row["lateral_acceleration_g"], rel=1e-6)
+        assert row["front_slip_angle_deg"] == pytest.approx(8000 * row["lateral_acceleration_g"] / G0 / 160000, rel=1e-6)
+        assert row["understeer_gradient_deg_per_g"] == pytest.approx(K, rel=1e-4)
+
+
+def test_linear_gradient_equals_understeer_total():
+    # constant stiffness, no suspension effects: handling's a_y -> 0 gradient is understeer's K
+    car = linear_car()
+    assert handling_diagram(car).summary_si()["linear_understeer_gradient_deg_per_g"] == pytest.approx(
+        understeer(car).summary_si()["understeer_gradient_deg_per_g"], rel=1e-6)
+    # and with compliance steer, roll steer and aligning torque compliance as well
+    extra = ["mass.cg_height=0.5", "geometry.front_track=1.5", "geometry.rear_track=1.5",
+             "suspension.front_roll_stiffness=60000", "suspension.rear_roll_stiffness=40000",
+             "suspension.front_roll_steer=0.1", "suspension.rear_compliance_steer=5e-7",
+             "suspension.front_compliance_steer=1e-6", "tires.front.pneumatic_trail=0.03", "steering.stiffness=20000"]
+    car = linear_car(extra=extra)
+    assert handling_diagram(car).summary_si()["linear_understeer_gradient_deg_per_g"] == pytest.approx(
+        understeer(car).summary_si()["understeer_gradient_deg_per_g"], rel=1e-4)
+
+
+def test_front_weak_ploughs_at_the_front_mu():
+    s = handling_diagram(linear_car(mu_f=0.7, mu_r=0.9)).summary_si()
+    assert s["limit_behaviour"] == "plough" and s["limit_axle"] == "front"
+    assert s["max_lateral_acceleration_g"] == pytest.approx(0.7, rel=1e-6)
+
+
+def test_rear_weak_spins_at_the_rear_mu():
+    s = handling_diagram(linear_car(mu_f=0.9, mu_r=0.6)).summary_si()
+    assert s["limit_behaviour"] == "spin" and s["limit_axle"] == "rear"
+    assert s["max_lateral_acceleration_g"] == pytest.approx(0.6, rel=1e-6)
+
+
+def test_oversteer_critical_speed_at_low_ay_matches_the_linear_formula():
+    car = linear_car(cf=120000, cr=70000)  # oversteer
+    K = (8000 / 240000 - 6000 / 140000) / G0
+    assert K < 0
+    row = rows(handling_diagram(car, levels=[0.05 * G0]))[0]
+    assert row["critical_speed_kph"] == pytest.approx(math.sqrt(-2.7 / K), rel=1e-4)
+
+
+def test_oversteer_car_is_unstable_above_the_critical_speed():
+    car = linear_car(cf=120000, cr=70000)
+    K = (8000 / 240000 - 6000 / 140000) / G0
+    v_crit = math.sqrt(-2.7 / K)
+    slow = rows(handling_diagram(car, levels=[0.2 * G0], speed=0.9 * v_crit))[0]
+    fast = rows(handling_diagram(car, levels=[0.2 * G0], speed=1.1 * v_crit))[0]
+    assert slow["stable"] is True and fast["stable"] is False
+    assert fast["radius_m"] == pytest.approx((1.1 * v_crit) ** 2 / (0.2 * G0))
+    s = handling_diagram(car, speed=1.1 * v_crit).summary_si()
+    assert s["limit_behaviour"] == "spin" and s["max_lateral_acceleration_g"] < 0.05
+
+
+def test_beyond_the_limit_is_null_with_a_reason():
+    result = handling_diagram(linear_car(mu_f=0.7), levels=[0.5 * G0, 0.8 * G0])
+    last = result.rows[-1]
+    assert last[0] == pytest.approx(0.8 * G0) and all(v is None for v in last[1:])
+    assert any("above the saturation limit" in n for n in result.notes)
+    assert not any(isinstance(v, float) and math.isnan(v) for row in result.rows for v in row)
+
+
+def test_radius_mode_steer_angle():
+    row = rows(handling_diagram(linear_car(), levels=[0.3 * G0], radius=50.0))[0]
+    assert row["steer_angle_deg"] == pytest.approx(2.7 / 50 + row["slip_angle_difference_deg"], rel=1e-9)
+    assert row["speed_kph"] == pytest.approx(math.sqrt(0.3 * G0 * 50))
+
+
+@settings(max_examples=40, deadline=None)
+@given(mu=st.floats(0.3, 1.5), shape=st.floats(1.05, 1.9), curvature=st.floats(-2.0, 0.9),
+       sens=st.floats(-0.3, 0.0), c=st.floats(200, 2500))
+def test_psi_never_exceeds_the_tyre_mu(mu, shape, curvature, sens, c):
+    text = spec_text(
+        mass={"front_axle_load": 8000, "rear_axle_load": 7000, "cg_height": 0.55},
+        geometry={"wheelbase": 2.7, "front_track": 1.5, "rear_track": 1.5},
+        suspension={"lateral_transfer_front_share": 0.55},
+        tires={"model": '"magic-formula"', "mu": mu, "shape": shape, "curvature": curvature,
+               "load_sensitivity": sens, "cornering_stiffness": f'"{c} N/deg"'},
+    )
+    result = handling_diagram(from_text(text), table="psi")
+    top = mu * (1 + 0.0)  # load sensitivity <= 0 and lateral transfer only lowers the axle peak
+    for _, front, rear in result.rows:
+        for psi in (front, rear):
+            assert psi is None or psi <= top + 1e-9
+    assert result.summary_si()["max_lateral_acceleration_g"] <= top + 1e-9
+
+
+def test_tyre_models_agree_at_small_slip():
+    for model in ("linear", "magic-formula", "dugoff"):
+        t = Tyre(model=model, mu=0.9, stiffness_constant=60000.0, nominal_load=4000.0)
+        assert float(t.lateral(1e-4, 4000.0)) == pytest.approx(6.0, rel=1e-3), model
+        assert float(t.lateral(0.5, 4000.0)) <= 0.9 * 4000 + 1e-9
+
+
+def test_table_model_interpolates_curves():
+    curves = [(2000.0, np.radians([0, 2, 4, 8]), np.array([0, 1000, 1600, 1800])),
+              (4000.0, np.radians([0, 2, 4, 8]), np.array([0, 1800, 3000, 3400]))]
+    t = Tyre(model="table", curves=curves)
+    assert float(t.lateral(np.radians(3), 3000.0)) == pytest.approx(0.5 * 1300 + 0.5 * 2400)
+    assert float(t.lateral(np.radians(-2), 2000.0)) == pytest.approx(-1000)
+    assert float(t.lateral(np.radians(2), 8000.0)) == pytest.approx(3600)  # scaled with load beyond the curves
+    assert float(t.mu_at(2000.0)) == pytest.approx(0.9)
+
+
+def test_table_model_from_spec():
+    text = spec_text(
+        mass={"front_axle_load": 8000, "rear_axle_load": 8000}, geometry={"wheelbase": 2.6},
+        tires={"model": '"table"'},
+    ) + """
+[[tires.curves]]
+load = "4000 N"
+slip_angle = ["0 deg", "2 deg", "4 deg", "8 deg", "12 deg"]
+lateral_force = ["0 N", "2400 N", "3600 N", "3900 N", "3700 N"]
+"""
+    s = handling_diagram(from_text(text)).summary_si()
+    assert s["max_lateral_acceleration_g"] == pytest.approx(3900 / 4000, rel=1e-3)
+
+
+def test_bundled_cars_run():
+    for name in ("saab-9-3", "rrl-lr314-saloon", "bma4723-course-car"):
+        result = handling_diagram(load_spec(str(VEHICLES / f"{name}.toml")), mu=0.9)
+        s = result.summary_si()
+        assert 0.3 < s["max_lateral_acceleration_g"] <= 1.0
+        assert s["limit_behaviour"] in ("plough", "spin")
+    saab = handling_diagram(load_spec(str(VEHICLES / "saab-9-3.toml"))).summary_si()
+    assert saab["limit_behaviour"] == "plough"  # an understeering car with equal friction ploughs
