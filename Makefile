@@ -26,6 +26,7 @@ demo: compile
 	$(BIN)/vdyn brake-efficiency vehicles/gillespie-brake-example.toml --pressures 100:700:100psi --units us
 	$(BIN)/vdyn understeer vehicles/bma4723-course-car.toml vehicles/saab-9-3.toml --radius 220 --speeds 0:150:25
 	$(BIN)/vdyn handling-diagram vehicles/saab-9-3.toml --ay 0:1:0.1
+	$(BIN)/vdyn combined-braking-envelope vehicles/rrl-lr314-saloon.toml --decels 0:0.5:0.05
 
 lint: install
 	$(BIN)/ruff check src tests

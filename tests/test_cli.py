@@ -222,3 +222,28 @@ def test_handling_diagram_plot_and_speed(tmp_path):
     start = time.perf_counter()
     vdyn("handling-diagram", LR314, "-f", "csv", check=True)
     assert time.perf_counter() - start < 3.0  # generous for CI; the note reports the real figure
+
+
+def test_combined_braking_envelope_outputs(tmp_path):
+    import time
+
+    start = time.perf_counter()
+    obj = json.loads(vdyn("combined-braking-envelope", LR314, "-f", "json", check=True).stdout)
+    elapsed = time.perf_counter() - start
+    assert elapsed < 6.0  # generous for CI; the closing note reports the measured figure
+    assert set(obj["summary"]) >= {"max_lateral_acceleration_g", "max_deceleration_g",
+                                   "deceleration_at_10pct_lateral_loss_g"}
+    row = obj["rows"][0]
+    for key in ("deceleration_g", "max_lateral_acceleration_g", "max_speed_kph", "limit", "steer_angle_deg",
+                "body_slip_angle_deg", "front_slip_angle_deg", "rear_slip_angle_deg", "load_front_outer_n",
+                "load_rear_inner_n", "bfc_front_outer", "bfc_rear_inner"):
+        assert key in row
+    assert row["limit"] in ("spin", "plough", "none")
+    steer = vdyn("combined-braking-envelope", LR314, "--table", "steer", "--decels", "0,0.1,0.2", "-f", "csv", check=True)
+    header = steer.stdout.splitlines()[0]
+    assert header.startswith("deceleration_g,lateral_acceleration_g,steer_angle_deg,body_slip_angle_deg")
+    out = tmp_path / "env.png"
+    vdyn("combined-braking-envelope", LR314, "--decels", "0:0.4:0.1", "--plot", str(out), "-f", "csv", check=True)
+    assert out.stat().st_size > 1000
+    missing = vdyn("combined-braking-envelope", SAAB)
+    assert missing.returncode == 2 and "brakes.proportioning: missing" in missing.stderr

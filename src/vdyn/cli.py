@@ -200,6 +200,32 @@ def handling_diagram(
     run(specs, overrides, fmt, units, debug, compute, options, plot=plot)
 
 
+class EnvelopeTable(StrEnum):
+    envelope = "envelope"
+    steer = "steer"
+
+
+@app.command("combined-braking-envelope")
+def combined_braking_envelope(
+    specs: SpecsArg, fmt: FormatOpt = Format.table, units: UnitsOpt = Units.si, overrides: SetOpt = None,
+    mu: MuOpt = None, debug: DebugOpt = False, plot: PlotOpt = None,
+    radius: Annotated[str | None, typer.Option("--radius", help='Path radius, unit optional (default m; default 45.8 m, the paper\'s 150 ft).')] = None,
+    decels: Annotated[str | None, typer.Option("--decels", help="Decelerations: list or START:STOP:STEP (default g; default 0:0.5:0.01, stopping where control is impossible).")] = None,
+    table: Annotated[EnvelopeTable, typer.Option("--table", help="Rows: the envelope, or steer and body slip vs cornering level (Fig. 14).")] = EnvelopeTable.envelope,
+) -> None:
+    """Maximum cornering while braking on a constant radius: four wheels, combined slip, spin or plough (LR 314 §4).
+
+    Example: vdyn combined-braking-envelope vehicles/rrl-lr314-saloon.toml --plot envelope.png
+    """
+    from vdyn.calculators.envelope import combined_braking_envelope as compute
+    from vdyn.options import parse_quantity, parse_range
+
+    run(specs, overrides, fmt, units, debug, compute, lambda: {
+        "mu": mu, "radius": parse_quantity(radius, "length", "--radius") if radius else None,
+        "decels": parse_range(decels, "acceleration", "--decels") if decels else None, "table": table.value,
+    }, plot=plot)
+
+
 def main() -> None:
     """Console-script entry point: no tracebacks for bad input unless --debug."""
     debug = "--debug" in sys.argv

@@ -10,6 +10,7 @@ from vdyn import G0
 from vdyn.calculators.cornering import CorneringSetup
 from vdyn.calculators.needs import Needs
 from vdyn.physics import handling as phys
+from vdyn.physics.solve import first_failure
 from vdyn.result import Column, Result
 from vdyn.spec.loader import LoadedSpec
 
@@ -109,7 +110,7 @@ class HandlingModel:
 
     def saturation_limit(self) -> tuple[float, str]:
         """Largest y both axles can reach, solved; and the axle that limits there."""
-        y = phys.first_failure(self.feasible, 0.0, 3.0, steps=150)
+        y = first_failure(self.feasible, 0.0, 3.0, steps=150)
         y = 3.0 if y is None else y
         pf, pr = self.front.peak(np.array([y]))[0], self.rear.peak(np.array([y]))[0]
         if abs(pf - pr) > 1e-6:
@@ -138,7 +139,7 @@ def handling_diagram(loaded: LoadedSpec, *, mu: float | None = None, levels: lis
     if radius is None and speed is None:
         radius = DEFAULT_RADIUS
     y_sat, sat_axle = model.saturation_limit()
-    y_stab = phys.first_failure(lambda y: model.stable(y, radius, speed), 1e-6, y_sat * (1 - 1e-9), steps=40)
+    y_stab = first_failure(lambda y: model.stable(y, radius, speed), 1e-6, y_sat * (1 - 1e-9), steps=40)
     if y_stab is not None and y_stab < y_sat * (1 - 1e-6):  # lost before saturation, not at it
         limit, axle, behaviour = y_stab, "rear", "spin"
     else:

@@ -1,0 +1,262 @@
+"""Four-wheel quasi-steady braking on a constant radius (Harris & Riley LR 314 §4, appendix 6.4).
+
+A car on a path of radius ρ holds cornering acceleration n·g (n = V²/(gρ)) while braking at
+a steady deceleration m·g. Body slip β (nose toward the centre, α_R = β + b/ρ) and steer δ
+(α_F = δ + β − a/ρ) enter through their sines and cosines. In body axes, with braking
+forces B, rolling drags D, side forces S and aerodynamic drag D_A along the path
+(eqs 24–26 with the paper's left/right moment terms 31–33 dropped, as it does)::
+
+    (B_F + D_F) cos δ + S_F sin δ + B_R + D_R + D_A cos β = W (m cos β − n sin β)     (42)
+    S_F cos δ + S_R − (B_F + D_F) sin δ = W (n cos β + m sin β) − D_A sin β            (43)
+    b S_R − a S_F cos δ + a (B_F + D_F) sin δ = I m g / ρ                               (44)
+
+(the yaw rate V/ρ falls as the car slows: I·dr/dt = −I·m·g/ρ). The brake force splits
+B_F = φ·B, B_R = (1 − φ)·B, φ = front share (the paper's K = φ/(1 − φ)); when the drags
+alone exceed the demanded deceleration B is negative, a drive force on the driven axle.
+Given δ and β the three equations are linear in S_F, S_R and B; δ and β then follow from
+the slip angles the axles need, δ = L/ρ + α_F − α_R and β = α_R − b/ρ, and the loop is
+repeated to convergence (the paper stops after one correction).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from vdyn import G0
+from vdyn.physics.combined_slip import combined_lateral
+from vdyn.physics.tire_models import Tyre
+
+ACCEPT = 2e-6  # rad: a δ, β step this small at the iteration limit still counts as converged
+ALPHA_GRID = np.radians(np.linspace(0.0, 24.0, 33))  # 0.75 deg brackets; regula falsi refines
+
+
+@dataclass
+class Car:
+    """SI inputs of the quasi-steady model."""
+
+    weight: float
+    a: float
+    b: float
+    cg_height: float
+    yaw_inertia: float
+    front: Tyre
+    rear: Tyre
+    front_share: float  # of brake force
+    drive_front_share: float  # of drive force (0 rear drive, 1 front drive)
+    aero: float  # ½·ρ·C_D·A, N per (m/s)²
+    rolling: float  # rolling-resistance coefficient
+    transfer: Callable  # body lateral acceleration (m/s²) -> per-wheel transfer (front, rear)
+
+    @property
+    def wheelbase(self) -> float:
+        return self.a + self.b
+
+    @property
+    def front_static(self) -> float:
+        return self.weight * self.b / self.wheelbase
+
+    @property
+    def rear_static(self) -> float:
+        return self.weight * self.a / self.wheelbase
+
+
+def wheel_loads(car: Car, ax_decel, ay):
+    """Per-wheel loads (front outer, front inner, rear outer, rear inner) for body-axis
+    deceleration ``ax_decel`` and lateral acceleration ``ay`` (m/s²): eqs 27–30 with the
+    spec's lateral-transfer model. A lifting wheel hands its load to the other."""
+    long = car.weight * car.cg_height / car.wheelbase * np.asarray(ax_decel) / G0 / 2
+    dff, dfr = car.transfer(ay)
+    front, rear = car.front_static / 2 + long, car.rear_static / 2 - long
+    dff = np.minimum(dff, np.maximum(front, 0.0))
+    dfr = np.minimum(dfr, np.maximum(rear, 0.0))
+    return front + dff, front - dff, rear + dfr, rear - dfr
+
+
+def axle_force(tyre: Tyre, alpha, loads, bfcs, prepared=None):
+    """Side force of an axle, both wheels at one slip angle, and which wheels are locked."""
+    p1, p2 = prepared or (tyre.prepare(loads[0]), tyre.prepare(loads[1]))
+    f1, lock1 = combined_lateral(tyre, alpha, loads[0], bfcs[0], p1)
+    f2, lock2 = combined_lateral(tyre, alpha, loads[1], bfcs[1], p2)
+    return f1 + f2, lock1, lock2
+
+
+def rising_slip(tyre: Tyre, required, loads, bfcs, iterations: int = 8):
+    """First slip angle from 0 at which the axle gives ``required`` side force; NaN if never.
+
+    The first crossing on a 0.5° grid brackets the root; the Illinois (modified regula
+    falsi) method then refines every state at once, superlinearly.
+    """
+    req = np.asarray(required, dtype=float)
+    prepared = (tyre.prepare(loads[0]), tyre.prepare(loads[1]))
+    wide = tuple(tuple(np.asarray(x)[..., None] if x is not None else None for x in p) for p in prepared)
+    force = axle_force(tyre, ALPHA_GRID, tuple(np.asarray(x)[..., None] for x in loads),
+                       tuple(np.asarray(x)[..., None] for x in bfcs), wide)[0]
+    reached = force >= req[..., None]
+    reached[..., 0] |= req <= 0
+    ok = reached.any(axis=-1)
+    j = np.argmax(reached, axis=-1)
+    jl = np.maximum(j - 1, 0)
+    lo, hi = ALPHA_GRID[jl], ALPHA_GRID[j]
+    f_lo = np.take_along_axis(force, jl[..., None], -1)[..., 0] - req
+    f_hi = np.take_along_axis(force, j[..., None], -1)[..., 0] - req
+    side = np.zeros(req.shape)
+    for _ in range(iterations):
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = np.where(f_hi != f_lo, hi - f_hi * (hi - lo) / (f_hi - f_lo), 0.5 * (lo + hi))
+        x = np.clip(np.nan_to_num(x, nan=0.0), lo, hi)
+        fx = axle_force(tyre, x, loads, bfcs, prepared)[0] - req
+        up = fx >= 0
+        # Illinois: halve the stale end's value when the same end is kept twice
+        f_lo = np.where(up & (side == 1), 0.5 * f_lo, f_lo)
+        f_hi = np.where(~up & (side == -1), 0.5 * f_hi, f_hi)
+        hi, f_hi = np.where(up, x, hi), np.where(up, fx, f_hi)
+        lo, f_lo = np.where(up, lo, x), np.where(up, f_lo, fx)
+        side = np.where(up, 1, -1)
+    alpha = np.where(j == 0, 0.0, hi)  # hi always gives at least the required force
+    return np.where(ok, alpha, np.nan)
+
+
+def axle_slope(tyre: Tyre, alpha, loads, bfcs, h: float = 1e-5):
+    """dS/dα of the axle at its operating point (loads and BFCs held)."""
+    up = axle_force(tyre, alpha + h, loads, bfcs)[0]
+    down = axle_force(tyre, np.maximum(alpha - h, 0.0), loads, bfcs)[0]
+    return (up - down) / (alpha + h - np.maximum(alpha - h, 0.0))
+
+
+def _forces(car: Car, m, n, delta, beta, radius, share):
+    """Solve eqs 42–44 for (S_F, S_R, B) given δ, β and the brake/drive split ``share``."""
+    W, a, b = car.weight, car.a, car.b
+    v2 = n * G0 * radius
+    drag = car.aero * v2
+    ax = G0 * (m * np.cos(beta) - n * np.sin(beta))
+    ay = G0 * (n * np.cos(beta) + m * np.sin(beta))
+    fo, fi, ro, ri = wheel_loads(car, ax, ay)
+    d_front, d_rear = car.rolling * (fo + fi), car.rolling * (ro + ri)
+    cd, sd = np.cos(delta), np.sin(delta)
+    cb, sb = np.cos(beta), np.sin(beta)
+    # unknowns x = (S_F, S_R, B); rows: eqs 42, 43, 44
+    A = np.zeros(np.broadcast(m, n, delta).shape + (3, 3))
+    rhs = np.zeros(A.shape[:-1])
+    A[..., 0, 0], A[..., 0, 1], A[..., 0, 2] = sd, 0.0, share * cd + (1 - share)
+    rhs[..., 0] = W * (m * cb - n * sb) - drag * cb - d_front * cd - d_rear
+    A[..., 1, 0], A[..., 1, 1], A[..., 1, 2] = cd, 1.0, -share * sd
+    rhs[..., 1] = W * (n * cb + m * sb) - drag * sb + d_front * sd
+    A[..., 2, 0], A[..., 2, 1], A[..., 2, 2] = -a * cd, b, a * share * sd
+    rhs[..., 2] = car.yaw_inertia * m * G0 / radius - a * d_front * sd
+    x = np.linalg.solve(A, rhs[..., None])[..., 0]
+    return x[..., 0], x[..., 1], x[..., 2], (fo, fi, ro, ri), v2
+
+
+def _solve_at(car: Car, m, n, delta, beta, radius):
+    """Forces, loads, BFCs and axle slip angles for given δ, β (1-D arrays)."""
+    s_f, s_r, brake, loads, v2 = _forces(car, m, n, delta, beta, radius, car.front_share)
+    if np.any(brake < 0):  # drags exceed the demand: drive on the driven axle instead
+        d = _forces(car, m, n, delta, beta, radius, car.drive_front_share)
+        pick = brake < 0
+        s_f, s_r, brake = (np.where(pick, x, y) for x, y in zip(d[:3], (s_f, s_r, brake), strict=True))
+        loads = tuple(np.where(pick, x, y) for x, y in zip(d[3], loads, strict=True))
+    share = np.where(brake < 0, car.drive_front_share, car.front_share)
+    b_front, b_rear = share * brake, (1 - share) * brake
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # negative = drive force: it uses friction the same way (a spinning wheel slides too)
+        bfc = tuple(np.where(w > 0, force / 2 / w, 0.0) for force, w in
+                    ((b_front, loads[0]), (b_front, loads[1]), (b_rear, loads[2]), (b_rear, loads[3])))
+    alpha_f = rising_slip(car.front, s_f, loads[:2], bfc[:2])
+    alpha_r = rising_slip(car.rear, s_r, loads[2:], bfc[2:])
+    return {"side_front": s_f, "side_rear": s_r, "brake": brake, "loads": loads, "bfc": bfc,
+            "alpha_front": alpha_f, "alpha_rear": alpha_r, "speed_squared": v2}
+
+
+def _aitken(x2, x0, x1, mask):
+    """In place: x2 ← x2 − (x2 − x1)²/(x2 − 2·x1 + x0) where ``mask`` and it is well conditioned."""
+    denom = x2 - 2.0 * x1 + x0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        step = (x2 - x1) ** 2 / denom
+    use = mask & (np.abs(denom) > 1e-13) & np.isfinite(step) & (np.abs(step) < 0.05)
+    x2[use] -= step[use]
+
+
+def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: float = 1e-8):
+    """Solve the quasi-steady state at deceleration ``m`` and cornering ``n`` (in g), vectorised.
+
+    The iteration starts from δ = β = 0 (the paper's first approximation); only the states
+    still moving are recomputed each pass. Returns a dict of arrays shaped like ``m``/``n``
+    broadcast; ``converged`` says whether the δ, β iteration met ``tol`` (rad).
+    """
+    m, n = np.broadcast_arrays(np.asarray(m, dtype=float), np.asarray(n, dtype=float))
+    shape = m.shape
+    m, n = m.ravel(), n.ravel()
+    delta, beta = np.zeros(m.size), np.zeros(m.size)
+    converged = np.zeros(m.size, dtype=bool)
+    last_change = np.full(m.size, np.inf)
+    active = np.ones(m.size, dtype=bool)
+    history: list[tuple[np.ndarray, np.ndarray]] = []  # previous (δ, β) of every state
+    for k in range(iterations):
+        idx = np.nonzero(active)[0]
+        if idx.size == 0:
+            break
+        st = _solve_at(car, m[idx], n[idx], delta[idx], beta[idx], radius)
+        new_delta = car.wheelbase / radius + st["alpha_front"] - st["alpha_rear"]
+        new_beta = st["alpha_rear"] - car.b / radius
+        solved = np.isfinite(new_delta)
+        change = np.maximum(np.abs(new_delta - delta[idx]), np.abs(new_beta - beta[idx]))
+        history.append((delta.copy(), beta.copy()))
+        delta[idx] = np.where(solved, new_delta, delta[idx])
+        beta[idx] = np.where(solved, new_beta, beta[idx])
+        converged[idx] = solved & (change < tol)
+        last_change[idx] = np.where(solved, change, np.inf)
+        active[idx] = solved & ~converged[idx]
+        if k % 3 == 2:  # Aitken's Δ² on the last three iterates: near the limit the plain
+            _aitken(delta, history[-2][0], history[-1][0], active)  # iteration contracts slowly
+            _aitken(beta, history[-2][1], history[-1][1], active)
+    # states still creeping at the iteration limit count as converged if the last step was
+    # below ACCEPT rad (1e-4 deg): near the limit the fixed point is approached slowly
+    converged |= last_change < ACCEPT
+    st = _solve_at(car, m, n, delta, beta, radius)
+    alpha_f, alpha_r, loads, bfc = st["alpha_front"], st["alpha_rear"], st["loads"], st["bfc"]
+    slope_f = axle_slope(car.front, np.nan_to_num(alpha_f), loads[:2], bfc[:2])
+    slope_r = axle_slope(car.rear, np.nan_to_num(alpha_r), loads[2:], bfc[2:])
+    locks = (axle_force(car.front, np.nan_to_num(alpha_f), loads[:2], bfc[:2])[1:]
+             + axle_force(car.rear, np.nan_to_num(alpha_r), loads[2:], bfc[2:])[1:])
+    v2 = st["speed_squared"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        # eq 33: (W b/L)·dα_F/dS_F − (W a/L)·dα_R/dS_R + g·L/V² > 0, slopes positive
+        margin = car.front_static / slope_f - car.rear_static / slope_r + G0 * car.wheelbase / v2
+    stable = (slope_f > 0) & (slope_r > 0) & (margin > 0)
+    # an axle whose two wheels are both locked has lost control: no steering at the
+    # front (plough), no directional stability at the rear (spin)
+    front_ok = np.isfinite(alpha_f) & ~(locks[0] & locks[1])
+    rear_ok = np.isfinite(alpha_r) & ~(locks[2] & locks[3])
+    out = {
+        "m": m, "n": n, "side_front": st["side_front"], "side_rear": st["side_rear"], "brake": st["brake"],
+        "loads": loads, "bfc": bfc, "alpha_front": alpha_f, "alpha_rear": alpha_r, "delta": delta, "beta": beta,
+        "front_ok": front_ok, "rear_ok": rear_ok, "stable": stable,
+        "slope_front": slope_f, "slope_rear": slope_r,
+        "converged": converged, "speed_squared": v2, "locked": locks, "drag": car.aero * v2,
+    }
+    return {k: (tuple(np.reshape(x, shape) for x in v) if isinstance(v, tuple) else np.reshape(v, shape))
+            for k, v in out.items()}
+
+
+def feasible(state) -> np.ndarray:
+    return state["front_ok"] & state["rear_ok"] & state["stable"] & state["converged"]
+
+
+def failure(state) -> np.ndarray:
+    """Why a state is not controllable: 'plough' (front short of side force or both front
+    wheels locked), 'spin' (the same at the rear, or eq 33 fails), '' where it is fine."""
+    out = np.full(state["m"].shape, "", dtype=object)
+    # the iteration found no fixed point although every test passed on its way: the axle
+    # nearer its peak (the flatter normalised slope) is the one giving out
+    loads = state["loads"]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        front_flatter = state["slope_front"] / (loads[0] + loads[1]) <= state["slope_rear"] / (loads[2] + loads[3])
+    out = np.where(~state["stable"] & state["front_ok"] & state["rear_ok"] & state["converged"], "spin", out)
+    out = np.where(~state["converged"] & state["front_ok"] & state["rear_ok"],
+                   np.where(front_flatter, "plough", "spin"), out)
+    out = np.where(~state["rear_ok"], "spin", out)
+    out = np.where(~state["front_ok"], "plough", out)
+    return out
