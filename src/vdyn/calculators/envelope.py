@@ -187,22 +187,17 @@ def summarise(car: phys.Car, radius: float, decels, n_max, notes: list[str]):
 
     m10 = None
     if np.isfinite(n0) and n0 > 0:
-        # bracket from the envelope rows, narrowed to 0.01 g by rescans where the rows are
-        # coarser, then linear interpolation of the (smooth) envelope inside it
+        # the rows bracket the 90 % point; where they are more than 0.01 g apart (a coarse
+        # --decels) the bracket is rescanned once at 8 decelerations; then linear interpolation
         target = 0.9 * n0
-        ms, ns = np.asarray(decels, dtype=float), np.nan_to_num(n_max, nan=0.0)
-        while True:
-            below = np.nonzero(ns < target)[0]
-            if below.size == 0:
-                ms = np.append(ms, m_max)
-                ns = np.append(ns, 0.0)
-                continue
-            i = int(below[0])
+        ms, ns = np.append(decels, m_max), np.append(np.nan_to_num(n_max, nan=0.0), 0.0)
+        for rescan in (True, False):
+            i = int(np.argmax(ns < target))
             if i == 0:
                 m10 = float(ms[0])
                 break
             lo, hi = float(ms[i - 1]), float(ms[i])
-            if hi - lo <= 0.0101:
+            if not rescan or hi - lo <= 0.0101:
                 m10 = float(np.interp(target, [ns[i], ns[i - 1]], [hi, lo]))
                 break
             ms = np.linspace(lo, hi, 8)

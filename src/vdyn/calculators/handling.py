@@ -134,6 +134,10 @@ class HandlingModel:
 
 def handling_diagram(loaded: LoadedSpec, *, mu: float | None = None, levels: list[float] | None = None,
                      radius: float | None = None, speed: float | None = None, table: str = "handling") -> Result:
+    if radius is not None and speed is not None:
+        from vdyn.errors import OptionError
+
+        raise OptionError("--speed", "give --radius or --speed, not both")
     model = HandlingModel(loaded, mu)
     notes = model.setup.notes
     if radius is None and speed is None:

@@ -215,6 +215,33 @@ def validate_data(data: dict[str, Any], source: str) -> Spec:
         raise InputError(source, problems_from(exc)) from None
 
 
+def load_variants(source: str, overrides: list[str], combos: list[list[tuple[str, object]]]):
+    """Parse ``source`` once; yield (LoadedSpec or InputError, combo) for each sweep combination."""
+    import copy
+
+    base = apply_overrides(parse_toml(read_source(source), source), overrides or [], source)
+    for combo in combos:
+        data = apply_values(copy.deepcopy(base), combo, source) if combo else base
+        try:
+            yield LoadedSpec(validate_data(data, source), source), combo
+        except InputError as exc:
+            yield exc, combo
+
+
+def apply_values(data: dict[str, Any], values: list[tuple[str, object]], source: str) -> dict[str, Any]:
+    """Set dotted keys to already-parsed values (sweeps)."""
+    for key, value in values:
+        path = key.split(".")
+        node = data
+        for i, part in enumerate(path[:-1]):
+            child = node.setdefault(part, {})
+            if not isinstance(child, dict):
+                raise InputError(source, [Problem(".".join(path[: i + 1]), f"--sweep cannot descend into a value (given {given(child)}, expected a table)")])
+            node = child
+        node[path[-1]] = value
+    return data
+
+
 def load_spec(source: str, overrides: list[str] | None = None) -> LoadedSpec:
     """Read, parse, override and validate one spec. Raises :class:`InputError`."""
     data = parse_toml(read_source(source), source)

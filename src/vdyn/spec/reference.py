@@ -42,6 +42,18 @@ def _submodel(annotation) -> type[BaseModel] | None:
     return None
 
 
+def dimension_of(dotted: str) -> str | None:
+    """The physical dimension of a dotted spec key (``mass.cg_height`` -> ``length``), or None."""
+    model: type[BaseModel] | None = Spec
+    field = None
+    for part in dotted.split("."):
+        if model is None or part not in model.model_fields:
+            return None
+        field = model.model_fields[part]
+        model = _submodel(field.annotation)
+    return _meta(field)[0] if field is not None else None
+
+
 def rows(model: type[BaseModel] = Spec, prefix: str = "") -> list[tuple[str, str, str]]:
     """(dotted key, unit, meaning) for every key of the format."""
     out = []

@@ -1,0 +1,87 @@
+"""``vdyn convert``: rewrite a spec with every quantity in one unit system."""
+
+from __future__ import annotations
+
+import typing
+from typing import Any
+
+from pydantic import BaseModel
+
+from vdyn.quantities import to_si
+from vdyn.spec.loader import parse_toml, read_source, validate_data
+from vdyn.spec.models import Spec
+from vdyn.spec.reference import _meta, _submodel
+
+#: the unit each dimension is written in, per system
+UNITS = {
+    "si": {"length": "m", "force": "N", "mass": "kg", "axle_load": "N", "angle": "deg", "pressure": "kPa",
+           "speed": "km/h", "acceleration": "m/s^2", "area": "m^2", "density": "kg/m^3", "inertia": "kg*m^2",
+           "roll_stiffness": "N*m/deg", "cornering_stiffness": "N/deg", "compliance": "deg/kN",
+           "brake_gain": "N*m/bar"},
+    "us": {"length": "in", "force": "lbf", "mass": "lb", "axle_load": "lbf", "angle": "deg", "pressure": "psi",
+           "speed": "mph", "acceleration": "ft/s^2", "area": "ft^2", "density": "lb/ft^3", "inertia": "lb*ft^2",
+           "roll_stiffness": "lbf*ft/deg", "cornering_stiffness": "lbf/deg", "compliance": "deg/lbf",
+           "brake_gain": "lbf*in/psi"},
+}
+
+
+def _quantity(si_value: float, dimension: str, system: str) -> str:
+    unit = UNITS[system][dimension]
+    return f"{si_value / to_si(f'1 {unit}', dimension):.12g} {unit}"
+
+
+def _convert(raw: Any, validated: Any, annotation: Any, field, system: str) -> Any:
+    """The raw TOML value with every quantity (as validated, SI) rewritten in ``system``."""
+    dim = _meta(field)[0] if field is not None else None
+    if dim is not None and dim != "dimensionless" and isinstance(validated, float):
+        return _quantity(validated, dim, system)
+    sub = _submodel(annotation)
+    if isinstance(raw, dict) and isinstance(validated, BaseModel):
+        model = type(validated)
+        return {k: _convert(v, getattr(validated, k), model.model_fields[k].annotation, model.model_fields[k], system)
+                for k, v in raw.items()}
+    if isinstance(raw, list) and isinstance(validated, (list, tuple)):
+        if sub is not None:  # a list of tables: curves, checks
+            return [_convert(r, val, sub, None, system) for r, val in zip(raw, validated, strict=True)]
+        inner = _list_item_dims(field)
+        out = []
+        for r, val in zip(raw, validated, strict=True):
+            if isinstance(val, tuple):  # [load, stiffness] pairs
+                out.append([_quantity(x, d, system) for x, d in zip(val, inner, strict=True)])
+            elif inner and isinstance(val, float):
+                out.append(_quantity(val, inner[0], system))
+            else:
+                out.append(r)
+        return out
+    return raw
+
+
+def _list_item_dims(field) -> list[str]:
+    """Dimensions inside list[...] / list[tuple[...]] annotations of a field."""
+    dims: list[str] = []
+
+    def walk(tp):
+        from vdyn.spec.models import Dim
+
+        for meta in getattr(tp, "__metadata__", ()):
+            if isinstance(meta, Dim):
+                dims.append(str(meta))
+                return
+        for arg in typing.get_args(tp):
+            walk(arg)
+
+    if field is not None:
+        walk(field.annotation)
+    return dims
+
+
+def convert_spec(source: str, system: str) -> str:
+    import tomli_w
+
+    raw = parse_toml(read_source(source), source)
+    spec = validate_data(raw, source)
+    converted = {k: _convert(v, getattr(spec, k), Spec.model_fields[k].annotation, Spec.model_fields[k], system)
+                 for k, v in raw.items()}
+    header = (f"# converted by `vdyn convert --units {system}` from {source}; "
+              "the original's comments are not kept\n")
+    return header + tomli_w.dumps(converted)

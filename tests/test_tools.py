@@ -1,0 +1,170 @@
+"""CI regression and spec tooling: check, snapshot, schema, new, convert, sweeps."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import time
+import tomllib
+import xml.etree.ElementTree as ET
+
+import jsonschema
+import pytest
+
+from conftest import ROOT, VEHICLES, vdyn
+
+BUNDLED = sorted(str(p.relative_to(ROOT)) for p in VEHICLES.glob("*.toml"))
+RWD = "vehicles/gillespie-rwd-sedan.toml"
+SAAB = "vehicles/saab-9-3.toml"
+
+
+def test_check_bundled_vehicles_pass_quickly(tmp_path):
+    start = time.perf_counter()
+    proc = vdyn("check", *BUNDLED, "--junit", str(tmp_path / "j.xml"))
+    elapsed = time.perf_counter() - start
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "0 failed" in proc.stdout
+    assert elapsed < 8.0  # generous for a loaded CI machine; the note reports the measurement
+    root = ET.parse(tmp_path / "j.xml").getroot()
+    assert root.tag == "testsuites" and int(root.get("failures")) == 0
+    cases = root.findall("testsuite/testcase")
+    assert len(cases) == int(root.get("tests")) >= 10
+
+
+def test_failing_check_exits_1_with_junit_failure(tmp_path):
+    spec = tmp_path / "car.toml"
+    spec.write_text((VEHICLES / "gillespie-rwd-sedan.toml").read_text() +
+                    '\n[[checks]]\nmetric = "traction.max_acceleration_g"\nmin = 0.5\n')
+    junit = tmp_path / "j.xml"
+    proc = vdyn("check", str(spec), "-f", "csv", "--junit", str(junit))
+    assert proc.returncode == 1
+    rows = list(csv.DictReader(io.StringIO(proc.stdout)))
+    assert [r["result"] for r in rows] == ["PASS", "PASS", "FAIL"]
+    assert rows[2]["expected"] == ">= 0.5" and float(rows[2]["value"]) == pytest.approx(0.3241, abs=1e-4)
+    failure = ET.parse(junit).getroot().find("testsuite/testcase/failure")
+    assert failure is not None and "traction.max_acceleration_g = 0.324109, expected >= 0.5" in failure.get("message")
+
+
+def test_unknown_metric_exits_2_listing_the_valid_ones(tmp_path):
+    spec = tmp_path / "car.toml"
+    spec.write_text((VEHICLES / "gillespie-rwd-sedan.toml").read_text() +
+                    '\n[[checks]]\nmetric = "traction.max_accel"\nmin = 0.5\n')
+    proc = vdyn("check", str(spec))
+    assert proc.returncode == 2
+    assert f"{spec}: checks[2].metric: unknown metric 'traction.max_accel' (valid: traction.configuration," in proc.stderr
+    proc = vdyn("check", "-", stdin='vdyn = 1\nname = "x"\n[[checks]]\nmetric = "nope.x"\nmin = 1\n')
+    assert proc.returncode == 2 and "unknown command in metric 'nope.x'" in proc.stderr
+
+
+def test_snapshot_round_trip_and_a_changed_spec_fails(tmp_path):
+    baseline = tmp_path / "baseline.toml"
+    proc = vdyn("snapshot", RWD, SAAB, check=True)
+    baseline.write_text(proc.stdout)
+    entries = tomllib.loads(proc.stdout)["checks"]
+    metrics = {e["metric"] for e in entries}
+    assert {"traction.max_tractive_force_n", "understeer.understeer_gradient_deg_per_g",
+            "handling-diagram.limit_behaviour"} <= metrics
+    assert all(e["spec"] in (RWD, SAAB) for e in entries)
+    assert vdyn("check", RWD, SAAB, "--baseline", str(baseline)).returncode == 0
+    changed = vdyn("check", RWD, SAAB, "--baseline", str(baseline), "--set", "road.mu=0.61", "-f", "json")
+    assert changed.returncode == 1
+    rows = json.loads(changed.stdout)["rows"]
+    failed = {r["metric"] for r in rows if r["result"] == "FAIL"}
+    assert "traction.max_tractive_force_n" in failed and "understeer.understeer_gradient_deg_per_g" not in failed
+
+
+def test_snapshot_commands_option_and_vehicle_entries(tmp_path):
+    proc = vdyn("snapshot", RWD, "--commands", "traction", "--rel-tolerance", "0.01", check=True)
+    entries = tomllib.loads(proc.stdout)["checks"]
+    assert {e["metric"].split(".")[0] for e in entries} == {"traction"}
+    assert all(e.get("rel_tolerance", 0.01) == 0.01 for e in entries)
+    baseline = tmp_path / "b.toml"
+    baseline.write_text('[[checks]]\nvehicle = "Gillespie RWD sedan"\nmetric = "traction.mu"\nvalue = 0.62\n')
+    assert vdyn("check", RWD, "--baseline", str(baseline)).returncode == 0
+    stray = tmp_path / "s.toml"
+    stray.write_text('[[checks]]\nspec = "other.toml"\nmetric = "traction.mu"\nvalue = 0.62\n')
+    proc = vdyn("check", RWD, "--baseline", str(stray))
+    assert proc.returncode == 2 and "names a spec not given on the command line" in proc.stderr
+
+
+def test_check_options_are_passed_to_the_calculator(tmp_path):
+    spec = tmp_path / "car.toml"
+    spec.write_text((VEHICLES / "gillespie-rwd-sedan.toml").read_text() +
+                    '\n[[checks]]\nmetric = "traction.mu"\noptions = { mu = 0.8 }\nvalue = 0.8\n'
+                    '\n[[checks]]\nmetric = "traction.mu"\noptions = { mu = "lots" }\nvalue = 0.8\n')
+    proc = vdyn("check", str(spec))
+    assert proc.returncode == 2 and "checks[3]" in proc.stderr and "not a number" in proc.stderr
+
+
+def test_schema_validates_every_bundled_vehicle():
+    schema = json.loads(vdyn("schema", check=True).stdout)
+    for path in BUNDLED:
+        jsonschema.validate(tomllib.loads((ROOT / path).read_text()), schema)
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate({"vdyn": 1, "name": "x", "mass": {"cg_heigth": 1}}, schema)
+    assert "description" in schema["$defs"]["Mass"]["properties"]["cg_height"]["anyOf"][0]
+
+
+@pytest.mark.parametrize("template", ["sedan", "fwd-hatch", "rwd-sports"])
+def test_new_templates_validate_and_run_every_calculator(template, tmp_path):
+    out = tmp_path / f"{template}.toml"
+    vdyn("new", "--template", template, "-o", str(out), check=True)
+    assert out.read_text().startswith("# vdyn starter spec")
+    vdyn("validate", str(out), check=True)
+    for command in ("traction", "brake-efficiency", "understeer", "handling-diagram"):
+        vdyn(command, str(out), "-f", "json", check=True)
+    assert vdyn("check", str(out)).returncode == 0
+    assert vdyn("new", "--template", "bus").returncode == 2
+
+
+@pytest.mark.parametrize("path", BUNDLED)
+def test_convert_round_trip_gives_identical_results(path, tmp_path):
+    for units in ("si", "us"):
+        out = tmp_path / f"{units}.toml"
+        vdyn("convert", path, "--units", units, "-o", str(out), check=True)
+        text = out.read_text()
+        assert text.startswith("# converted by `vdyn convert")
+        for command in ("traction", "understeer", "brake-efficiency"):
+            a = vdyn(command, path, "-f", "json")
+            b = vdyn(command, str(out), "-f", "json")
+            assert a.returncode == b.returncode
+            if a.returncode == 0:
+                ja, jb = json.loads(a.stdout), json.loads(b.stdout)
+                for key, value in ja["summary"].items():
+                    if isinstance(value, float):
+                        assert jb["summary"][key] == pytest.approx(value, rel=1e-9), (command, key)
+                    else:
+                        assert jb["summary"][key] == value
+
+
+def test_sweep_rows_and_values():
+    proc = vdyn("traction", RWD, "--sweep", "road.mu=0.3:0.9:0.1", "--sweep", "mass.cg_height=15:25:5 in", "-f", "csv", check=True)
+    rows = list(csv.DictReader(io.StringIO(proc.stdout)))
+    assert len(rows) == 7 * 3 * 5
+    assert list(rows[0])[:3] == ["road_mu", "mass_cg_height_m", "configuration"]
+    assert {round(float(r["road_mu"]), 6) for r in rows} == {0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9}
+    assert {round(float(r["mass_cg_height_m"]), 6) for r in rows} == {0.381, 0.508, 0.635}
+    awd = [r for r in rows if r["configuration"] == "awd" and r["road_mu"] == "0.5"]
+    assert all(float(r["max_acceleration_g"]) == pytest.approx(0.5) for r in awd)
+    lines = vdyn("traction", RWD, "--sweep", "road.mu=0.5,0.6", "-f", "json", check=True).stdout.splitlines()
+    assert [json.loads(line)["sweep"] for line in lines] == [{"road_mu": 0.5}, {"road_mu": 0.6}]
+
+
+def test_thousand_point_traction_sweep_is_fast():
+    start = time.perf_counter()
+    proc = vdyn("traction", RWD, "--sweep", "road.mu=0.1:1.09:0.01", "--sweep", "mass.cg_height=0.40:0.58:0.02", "-f", "csv", check=True)
+    elapsed = time.perf_counter() - start
+    assert len(proc.stdout.splitlines()) == 1 + 100 * 10 * 5
+    assert elapsed < 6.0  # generous for CI; the note reports the measurement
+
+
+def test_bad_sweep_is_one_line():
+    proc = vdyn("traction", RWD, "--sweep", "road.mu")
+    assert proc.returncode == 2 and "--sweep: not KEY=START:STOP:STEP" in proc.stderr
+    proc = vdyn("traction", RWD, "--sweep", "road.mu=2:5:1")
+    assert proc.returncode == 2 and "road.mu: out of range" in proc.stderr
+
+
+def test_completion_is_offered():
+    assert "--install-completion" in vdyn("--help", check=True).stdout
