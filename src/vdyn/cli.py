@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import sys
+from contextlib import contextmanager
 from enum import StrEnum
 from typing import Annotated, Any
 
@@ -48,6 +49,18 @@ def _fail(lines: list[str]) -> None:
         sys.stderr.write(line + "\n")
 
 
+@contextmanager
+def _input_errors(debug: bool = False):
+    """Bad input inside the block: its lines on stderr and exit 2 (the traceback with --debug)."""
+    try:
+        yield
+    except InputError as exc:
+        if debug:
+            raise
+        _fail(exc.lines)
+        raise typer.Exit(2) from None
+
+
 def run(command: str, specs: list[str], *, fmt: Format, units: Units, overrides: list[str] | None,
         sweeps: list[str] | None, debug: bool, options: dict[str, Any], plot: str | None = None) -> None:
     """Load each spec (and sweep variant), run the calculator, render all results; exit 2 on bad input."""
@@ -56,14 +69,9 @@ def run(command: str, specs: list[str], *, fmt: Format, units: Units, overrides:
     from vdyn.spec.loader import load_variants
     from vdyn.sweep import combinations, context_columns
 
-    try:
+    with _input_errors(debug):
         kwargs = parse_options(command, options)
         combos = combinations(sweeps or [])
-    except InputError as exc:
-        if debug:
-            raise
-        _fail(exc.lines)
-        raise typer.Exit(2) from None
     compute = CALCULATORS[command].function
     results, bad = [], False
     for source in specs:
@@ -83,11 +91,8 @@ def run(command: str, specs: list[str], *, fmt: Format, units: Units, overrides:
     if plot and results:
         from vdyn.plots import write_plot
 
-        try:
+        with _input_errors(debug):
             write_plot(results, plot, units.value)
-        except InputError as exc:
-            _fail(exc.lines)
-            raise typer.Exit(2) from None
     if bad:
         raise typer.Exit(2)
 
@@ -224,13 +229,8 @@ def check(
     """
     from vdyn.checks import run_checks
 
-    try:
+    with _input_errors(debug):
         code = run_checks(specs, overrides or [], baseline, junit, fmt.value)
-    except InputError as exc:
-        if debug:
-            raise
-        _fail(exc.lines)
-        raise typer.Exit(2) from None
     raise typer.Exit(code)
 
 
@@ -246,13 +246,8 @@ def snapshot(
     """
     from vdyn.checks import snapshot_toml
 
-    try:
+    with _input_errors(debug):
         sys.stdout.write(snapshot_toml(specs, overrides or [], rel_tolerance, commands))
-    except InputError as exc:
-        if debug:
-            raise
-        _fail(exc.lines)
-        raise typer.Exit(2) from None
 
 
 @app.command()
@@ -279,12 +274,8 @@ def new(
     """
     from vdyn.templates import template_text
 
-    try:
-        text = template_text(template)
-        _write(text, output)
-    except InputError as exc:
-        _fail(exc.lines)
-        raise typer.Exit(2) from None
+    with _input_errors():
+        _write(template_text(template), output)
 
 
 @app.command()
@@ -300,13 +291,8 @@ def convert(
     """
     from vdyn.convert import convert_spec
 
-    try:
+    with _input_errors(debug):
         _write(convert_spec(spec, units.value), output)
-    except InputError as exc:
-        if debug:
-            raise
-        _fail(exc.lines)
-        raise typer.Exit(2) from None
 
 
 def _write(text: str, output: str | None) -> None:

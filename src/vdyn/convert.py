@@ -9,8 +9,7 @@ from pydantic import BaseModel
 
 from vdyn.quantities import to_si
 from vdyn.spec.loader import parse_toml, read_source, validate_data
-from vdyn.spec.models import Spec
-from vdyn.spec.reference import _meta, _submodel
+from vdyn.spec.models import Dim, Spec, field_meta, submodel
 
 #: the unit each dimension is written in, per system
 UNITS = {
@@ -32,10 +31,10 @@ def _quantity(si_value: float, dimension: str, system: str) -> str:
 
 def _convert(raw: Any, validated: Any, annotation: Any, field, system: str) -> Any:
     """The raw TOML value with every quantity (as validated, SI) rewritten in ``system``."""
-    dim = _meta(field)[0] if field is not None else None
+    dim = field_meta(field)[0] if field is not None else None
     if dim is not None and dim != "dimensionless" and isinstance(validated, float):
         return _quantity(validated, dim, system)
-    sub = _submodel(annotation)
+    sub = submodel(annotation)
     if isinstance(raw, dict) and isinstance(validated, BaseModel):
         model = type(validated)
         return {k: _convert(v, getattr(validated, k), model.model_fields[k].annotation, model.model_fields[k], system)
@@ -61,8 +60,6 @@ def _list_item_dims(field) -> list[str]:
     dims: list[str] = []
 
     def walk(tp):
-        from vdyn.spec.models import Dim
-
         for meta in getattr(tp, "__metadata__", ()):
             if isinstance(meta, Dim):
                 dims.append(str(meta))

@@ -11,14 +11,13 @@ import json
 import re
 import sys
 import tomllib
-import typing
 from dataclasses import dataclass
 from typing import Any
 
 from pydantic import BaseModel, ValidationError
 
 from vdyn.errors import InputError, Problem, given
-from vdyn.spec.models import Spec
+from vdyn.spec.models import Spec, submodel
 
 
 @dataclass(frozen=True)
@@ -112,18 +111,8 @@ def _model_at(loc: tuple[Any, ...]) -> type[BaseModel] | None:
         field = model.model_fields.get(part)
         if field is None:
             return None
-        model = _first_model(field.annotation)
+        model = submodel(field.annotation)
     return model
-
-
-def _first_model(annotation: Any) -> type[BaseModel] | None:
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for arg in typing.get_args(annotation):
-        found = _first_model(arg)
-        if found is not None:
-            return found
-    return None
 
 
 def _dotted(loc: tuple[Any, ...]) -> str:

@@ -20,8 +20,7 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
-from vdyn.errors import given
-from vdyn.quantities import DIMENSIONS, QuantityError, expected_text, to_si
+from vdyn.quantities import DIMENSIONS, QuantityError, to_si
 
 
 class Dim(str):
@@ -306,8 +305,34 @@ class Spec(Section):
     checks: list[Check] = Field(default_factory=list, description="Regression checks, see `vdyn check`")
 
 
-def field_names(model: type[BaseModel]) -> list[str]:
-    return list(model.model_fields)
+def submodel(annotation: Any) -> type[BaseModel] | None:
+    """The first pydantic model inside an annotation (``Mass | None``, ``list[Curve]`` …)."""
+    import typing
+
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return annotation
+    for arg in typing.get_args(annotation):
+        found = submodel(arg)
+        if found is not None:
+            return found
+    return None
 
 
-__all__ = ["Spec", "Tires", "TireParameters", "Check", "given", "expected_text"]
+def field_meta(field) -> tuple[str | None, str]:
+    """(dimension, description) of a model field, looking inside ``Q(...) | None`` unions."""
+    import typing
+
+    from pydantic.fields import FieldInfo
+
+    dim, desc = None, field.description or ""
+    metas = list(field.metadata)
+    for arg in typing.get_args(field.annotation):
+        metas += list(getattr(arg, "__metadata__", ()))
+    for meta in metas:
+        if isinstance(meta, Dim):
+            dim = str(meta)
+        elif isinstance(meta, FieldInfo) and meta.description and not desc:
+            desc = meta.description
+    return dim, desc
+
+

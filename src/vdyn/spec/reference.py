@@ -2,13 +2,10 @@
 
 from __future__ import annotations
 
-import typing
-
 from pydantic import BaseModel
-from pydantic.fields import FieldInfo
 
 from vdyn.quantities import DIMENSIONS
-from vdyn.spec.models import Dim, Spec
+from vdyn.spec.models import Spec, field_meta, submodel
 
 _SI_UNIT_TEXT = {
     "length": "m", "force": "N", "mass": "kg", "axle_load": "N (or a mass: × g)", "angle": "rad",
@@ -16,30 +13,6 @@ _SI_UNIT_TEXT = {
     "inertia": "kg·m²", "roll_stiffness": "N·m/rad", "cornering_stiffness": "N/rad",
     "compliance": "rad/N", "brake_gain": "N·m/Pa", "dimensionless": "—",
 }
-
-
-def _meta(field) -> tuple[str | None, str]:
-    """(dimension, description) of a field, looking inside ``Q(...) | None`` unions too."""
-    dim, desc = None, field.description or ""
-    metas = list(field.metadata)
-    for arg in typing.get_args(field.annotation):
-        metas += list(getattr(arg, "__metadata__", ()))
-    for meta in metas:
-        if isinstance(meta, Dim):
-            dim = str(meta)
-        elif isinstance(meta, FieldInfo) and meta.description and not desc:
-            desc = meta.description
-    return dim, desc
-
-
-def _submodel(annotation) -> type[BaseModel] | None:
-    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation
-    for arg in typing.get_args(annotation):
-        found = _submodel(arg)
-        if found is not None:
-            return found
-    return None
 
 
 def dimension_of(dotted: str) -> str | None:
@@ -50,8 +23,8 @@ def dimension_of(dotted: str) -> str | None:
         if model is None or part not in model.model_fields:
             return None
         field = model.model_fields[part]
-        model = _submodel(field.annotation)
-    return _meta(field)[0] if field is not None else None
+        model = submodel(field.annotation)
+    return field_meta(field)[0] if field is not None else None
 
 
 def rows(model: type[BaseModel] = Spec, prefix: str = "") -> list[tuple[str, str, str]]:
@@ -59,8 +32,8 @@ def rows(model: type[BaseModel] = Spec, prefix: str = "") -> list[tuple[str, str
     out = []
     for name, field in model.model_fields.items():
         key = f"{prefix}{name}"
-        sub = _submodel(field.annotation)
-        dim, desc = _meta(field)
+        sub = submodel(field.annotation)
+        dim, desc = field_meta(field)
         if sub is not None:
             if name in ("front", "rear"):
                 out.append((f"[{key}]", "", desc))
