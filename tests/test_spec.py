@@ -164,3 +164,15 @@ def test_fuzz_raw_bytes_only_raise_input_errors(data):
         validate_data(loader.parse_toml(data, "fuzz.toml"), "fuzz.toml")
     except InputError as exc:
         assert all(line.startswith("fuzz.toml: ") for line in exc.lines)
+
+
+@pytest.mark.parametrize(
+    ("text", "dimension", "si"),
+    [("1e6 N", "force", 1e6), ("3 m", "length", 3.0), ("2 ** 3 m", "length", 8.0), ("3 * 2 m", "length", 6.0),
+     ("16.90 * 502.5 kg * gravity / rad", "cornering_stiffness", 16.90 * 502.5 * G0), ("-1.5e-3 m", "length", -1.5e-3),
+     ("20 lbf*in/psi", "brake_gain", 20 * LBF * IN / 6894.757293168361), ("0.4 g", "acceleration", 0.4 * G0)],
+)
+def test_quantity_strings_match_pint(text, dimension, si):
+    from vdyn.quantities import to_si
+
+    assert to_si(text, dimension) == pytest.approx(si, rel=1e-12)

@@ -77,7 +77,7 @@ def _registry():
 
 
 _NUMBER = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$")
-_NUMBER_UNIT = re.compile(r"^\s*(?P<num>[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)\s*(?P<unit>[A-Za-z_°%][^\s].*?)\s*$")
+_NUMBER_UNIT = re.compile(r"^\s*(?P<num>[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?)\s*(?P<unit>(?!\*\*)[A-Za-z_°%*/(].*?)\s*$")
 
 
 class _FactorCache:

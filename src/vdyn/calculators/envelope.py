@@ -62,6 +62,15 @@ def build_car(loaded: LoadedSpec, mu: float | None) -> tuple[phys.Car, list[str]
             needs.get("road.mu")
     needs.check()
     if setup.transfer_model() is None:
+        s = spec.suspension
+        if s.front_roll_stiffness is not None and s.rear_roll_stiffness is not None and s.lateral_transfer_front_share is None:
+            from vdyn.errors import InputError, Problem
+
+            limit = setup.car.weight * setup.h1
+            raise InputError(loaded.source, [Problem(
+                "suspension.front_roll_stiffness",
+                f"roll stiffness too low for a steady roll angle (given K_phi_f + K_phi_r = "
+                f"{s.front_roll_stiffness + s.rear_roll_stiffness:.6g} N*m/rad, expected more than W*h1 = {limit:.6g} N*m/rad)")])
         raise_missing(loaded, "suspension.lateral_transfer_front_share",
                       "both roll stiffnesses or suspension.lateral_transfer_front_share")
     if share.kind == "fixed":

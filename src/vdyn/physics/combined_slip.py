@@ -44,7 +44,9 @@ def _available(tyre: Tyre, alpha, prepared):
         cap = tyre.mu_at(fz) * fz
         c = tyre.stiffness(fz)
     cx = _cx(tyre, fz)
-    return cap * cx / np.sqrt(cx**2 + (c * np.tan(alpha)) ** 2)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        denom = np.hypot(cx, c * np.tan(alpha))
+        return np.where(np.isfinite(denom) & (denom > 0), cap * cx / denom, 0.0)
 
 
 def _cx(tyre: Tyre, fz):
