@@ -247,3 +247,19 @@ def test_combined_braking_envelope_outputs(tmp_path):
     assert out.stat().st_size > 1000
     missing = vdyn("combined-braking-envelope", SAAB)
     assert missing.returncode == 2 and "brakes.proportioning: missing" in missing.stderr
+
+
+@pytest.mark.parametrize("command", ["traction", "brake-efficiency", "understeer", "handling-diagram",
+                                     "combined-braking-envelope"])
+def test_every_calculator_on_every_bundled_vehicle(command):
+    """Each bundled vehicle either runs (valid JSON, no NaN) or names what the command lacks."""
+    import glob
+
+    for path in sorted(glob.glob(str(VEHICLES / "*.toml"))):
+        proc = vdyn(command, path, "-f", "json")
+        assert "Traceback" not in proc.stderr and "Warning" not in proc.stderr, (command, path, proc.stderr)
+        if proc.returncode == 0:
+            assert "NaN" not in proc.stdout and "Infinity" not in proc.stdout
+            json.loads(proc.stdout)
+        else:
+            assert proc.returncode == 2 and "needs it" in proc.stderr, (command, path, proc.stderr)

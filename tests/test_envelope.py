@@ -172,3 +172,15 @@ def test_missing_inputs_are_named():
         combined_braking_envelope(load_spec(str(VEHICLES / "saab-9-3.toml")))
     text = "\n".join(exc.value.lines)
     assert "mass.cg_height: missing" in text and "brakes.proportioning: missing" in text
+
+
+@settings(max_examples=100, deadline=None)
+@given(m=st.floats(0.0, 0.6), ay=st.floats(0.0, 0.6))
+def test_wheel_loads_sum_to_the_weight(m, ay):
+    car, _ = build_car(load_spec(SALOON), None)
+    loads = phys.wheel_loads(car, np.array(m * G0), np.array(ay * G0))
+    assert sum(float(x) for x in loads) == pytest.approx(car.weight, rel=1e-12)
+    assert all(float(x) >= 0 for x in loads)
+    # braking moves load forward, cornering moves it outward
+    assert float(loads[0] + loads[1]) >= car.front_static - 1e-9
+    assert float(loads[0]) >= float(loads[1]) and float(loads[2]) >= float(loads[3])

@@ -13,14 +13,13 @@ from vdyn.physics import loads
 from vdyn.physics.tire_models import (
     DEFAULT_CURVATURE,
     DEFAULT_LOAD_SENSITIVITY,
-    DEFAULT_LONGITUDINAL_SHAPE,
     DEFAULT_SHAPE,
     Tyre,
 )
 from vdyn.physics.tires import cornering_stiffness
 
 TIRE_KEYS = ("model", "mu", "cornering_stiffness", "cornering_stiffness_table", "nominal_load", "load_sensitivity",
-             "shape", "curvature", "camber_stiffness", "longitudinal_stiffness", "longitudinal_shape", "sliding_mu", "curves")
+             "shape", "curvature", "camber_stiffness", "longitudinal_stiffness", "sliding_mu", "curves")
 
 
 class AxleTires:
@@ -51,7 +50,6 @@ class AxleTires:
             curvature=DEFAULT_CURVATURE if p["curvature"] is None else p["curvature"],
             camber_stiffness=p["camber_stiffness"] or 0.0,
             longitudinal_stiffness=p["longitudinal_stiffness"],
-            longitudinal_shape=p["longitudinal_shape"] or DEFAULT_LONGITUDINAL_SHAPE,
             sliding_mu=p["sliding_mu"],
             curves=curves,
         )

@@ -36,7 +36,6 @@ DEFAULT_LOAD_SENSITIVITY = -0.1
 DEFAULT_SHAPE = 1.3
 DEFAULT_CURVATURE = 0.0
 DEFAULT_SLIDING_RATIO = 0.8  # sliding_mu = 0.8·mu unless given
-DEFAULT_LONGITUDINAL_SHAPE = 1.65
 
 
 @dataclass
@@ -53,7 +52,6 @@ class Tyre:
     curvature: float = DEFAULT_CURVATURE
     camber_stiffness: float = 0.0
     longitudinal_stiffness: float | None = None
-    longitudinal_shape: float = DEFAULT_LONGITUDINAL_SHAPE
     sliding_mu: float | None = None
     curves: list = field(default_factory=list)  # [(load, alphas, forces)] sorted by load
 

@@ -199,8 +199,8 @@ class TireParameters(Section):
     load_sensitivity: Q("dimensionless", "magic-formula: d(mu)/mu per d(Fz)/Fz_nominal (default -0.1)", ge=-1, le=1) | None = None
     shape: Q("dimensionless", "magic-formula: shape factor C (default 1.3)", gt=0, lt=2) | None = None
     curvature: Q("dimensionless", "magic-formula: curvature factor E (default 0)", ge=-10, le=1) | None = None
-    longitudinal_stiffness: Q("force", "Longitudinal slip stiffness per tyre, force per unit slip", gt=0) | None = None
-    longitudinal_shape: Q("dimensionless", "magic-formula: longitudinal shape factor (default 1.65)", gt=0, lt=2) | None = None
+    longitudinal_stiffness: Q("force", "Longitudinal slip stiffness per tyre, force per unit slip (default 15 x load): combined slip", gt=0) | None = None
+    longitudinal_shape: Q("dimensionless", "magic-formula: longitudinal shape factor (accepted; the friction-ellipse combined-slip method does not use it)", gt=0, lt=2) | None = None
     sliding_mu: Q("dimensionless", "Friction of a locked, sliding tyre (default 0.8 x mu)", gt=0, le=3) | None = None
     curves: list[Curve] | None = Field(None, description="table: measured lateral-force curves at several loads")
 
