@@ -168,3 +168,28 @@ def test_bad_sweep_is_one_line():
 
 def test_completion_is_offered():
     assert "--install-completion" in vdyn("--help", check=True).stdout
+
+
+def test_each_calculator_runs_once_per_spec_and_option_set(tmp_path, monkeypatch, capsys):
+    from vdyn import checks, commands
+
+    calls = []
+    real = commands.CALCULATORS["traction"]
+
+    class Counting(type(real)):
+        @property
+        def function(self):
+            def counted(loaded, **kwargs):
+                calls.append(kwargs.get("mu"))
+                return real.function(loaded, **kwargs)
+            return counted
+
+    monkeypatch.setitem(commands.CALCULATORS, "traction", Counting(real.target, real.options))
+    spec = tmp_path / "car.toml"
+    spec.write_text((VEHICLES / "gillespie-rwd-sedan.toml").read_text() +
+                    '\n[[checks]]\nmetric = "traction.mu"\nvalue = 0.62\n'
+                    '\n[[checks]]\nmetric = "traction.mu"\noptions = { mu = 0.7 }\nvalue = 0.7\n'
+                    '\n[[checks]]\nmetric = "traction.max_tractive_force_n"\noptions = { mu = 0.7 }\nmin = 0\n')
+    assert checks.run_checks([str(spec)], [], None, None, "csv") == 0
+    assert sorted(calls, key=str) == sorted([None, 0.7], key=str)  # five checks, two runs
+    assert capsys.readouterr().out.count("PASS") == 5

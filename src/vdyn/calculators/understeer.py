@@ -27,8 +27,9 @@ COLUMNS = [
 ]
 
 
-def budget(setup: CorneringSetup, ay_ref: float) -> dict[str, float]:
-    """Every understeer contribution (rad/(m/s²)) and the roll gradient for one spec."""
+def budget(setup: CorneringSetup, ay_ref: float) -> tuple[dict[str, float], float | None, float, float]:
+    """Every understeer contribution (rad/(m/s²)), the roll gradient, and the per-tyre static
+    cornering stiffnesses (front, rear) for one spec."""
     s = setup.suspension
     cf, cr = setup.static_tire_stiffness()
     wf, wr = setup.front_load, setup.rear_load
@@ -68,7 +69,7 @@ def budget(setup: CorneringSetup, ay_ref: float) -> dict[str, float]:
         "compliance_steer": phys.gradient_compliance_steer(s.front_compliance_steer, s.rear_compliance_steer, wf, wr),
         "aligning_torque": k_at,
     }
-    return {k: float(v) for k, v in terms.items()} | {"_roll": roll, "_cf": cf, "_cr": cr}
+    return {k: float(v) for k, v in terms.items()}, roll, cf, cr
 
 
 def understeer(loaded: LoadedSpec, *, radius: float | None = None, speeds: list[float] | None = None,
@@ -78,8 +79,7 @@ def understeer(loaded: LoadedSpec, *, radius: float | None = None, speeds: list[
     needs.check()
     radius = radius or DEFAULT_RADIUS
     v = np.asarray(speeds if speeds is not None else DEFAULT_SPEEDS, dtype=float)
-    terms = budget(setup, ay if ay is not None else DEFAULT_AY)
-    roll, cf, cr = terms.pop("_roll"), terms.pop("_cf"), terms.pop("_cr")
+    terms, roll, cf, cr = budget(setup, ay if ay is not None else DEFAULT_AY)
     k = sum(terms.values())
     car = setup.car
     L = car.wheelbase
