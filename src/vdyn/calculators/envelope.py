@@ -191,7 +191,8 @@ def summarise(car: phys.Car, radius: float, decels, n_max, notes: list[str]):
         lo, hi = 0.0, float(decels[0])
     else:
         lo, hi = (float(decels[-1]) if decels.size else 0.0), top
-    m_max = first_failure(controllable, lo, hi, steps=20, rounds=0)  # 1/20 of the row spacing
+    rounds = 0 if hi - lo <= 0.0101 else 2  # rows 0.01 g apart: 1/20 of that is enough
+    m_max = first_failure(controllable, lo, hi, steps=20, rounds=rounds, refine=8)
     m_max = hi if m_max is None else m_max
 
     m10 = None
