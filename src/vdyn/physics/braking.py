@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from vdyn.physics.loads import longitudinal_transfer
+
 
 def valve_rear_pressure(front_pressure, knee_pressure, slope):
     """Rear pressure behind a proportioning valve "knee/slope" (eqs 3-32a/b).
@@ -31,8 +33,7 @@ def deceleration_g(front_force, rear_force, weight):
 
 def braking_axle_loads(front_static, rear_static, cg_height, wheelbase, decel_g):
     """Dynamic axle loads (eqs 3-21/3-22): W_f = W_fs + (h/L)·W·D_x/g, W_r = W_rs − (h/L)·W·D_x/g."""
-    weight = front_static + rear_static
-    transfer = cg_height / wheelbase * weight * np.asarray(decel_g)
+    transfer = longitudinal_transfer(front_static + rear_static, cg_height, wheelbase, decel_g)
     return front_static + transfer, rear_static - transfer
 
 

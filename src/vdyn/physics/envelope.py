@@ -27,6 +27,7 @@ import numpy as np
 
 from vdyn import G0
 from vdyn.physics.combined_slip import combined_lateral
+from vdyn.physics.loads import longitudinal_transfer
 from vdyn.physics.tire_models import Tyre
 
 ACCEPT = 2e-6  # rad: a δ, β step this small at the iteration limit still counts as converged
@@ -67,7 +68,7 @@ def wheel_loads(car: Car, ax_decel, ay):
     """Per-wheel loads (front outer, front inner, rear outer, rear inner) for body-axis
     deceleration ``ax_decel`` and lateral acceleration ``ay`` (m/s²): eqs 27–30 with the
     spec's lateral-transfer model. A lifting wheel hands its load to the other."""
-    long = car.weight * car.cg_height / car.wheelbase * np.asarray(ax_decel) / G0 / 2
+    long = longitudinal_transfer(car.weight, car.cg_height, car.wheelbase, np.asarray(ax_decel) / G0) / 2
     dff, dfr = car.transfer(ay)
     front, rear = car.front_static / 2 + long, car.rear_static / 2 - long
     dff = np.minimum(dff, np.maximum(front, 0.0))

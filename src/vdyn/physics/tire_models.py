@@ -87,31 +87,6 @@ class Tyre:
             return (fz, None, None)
         return (fz, self.stiffness(fz), self.mu_at(fz) * fz)
 
-    def lateral_peak(self, prepared):
-        """(slip angle, force) of the top of the pure lateral curve at these loads; the angle
-        is +inf for curves that never turn down (linear saturates, Dugoff, C <= 1)."""
-        fz, c, cap = prepared
-        if self.model == "magic-formula" and self.shape > 1:
-            # sin(C·θ) peaks at θ = π/(2C): solve B·x − E·(B·x − atan(B·x)) = tan(π/(2C)) for B·x
-            target = np.tan(np.pi / (2 * self.shape))
-            bx = np.full(np.shape(fz), target)
-            for _ in range(30):  # Newton; the left side rises monotonically for E <= 1
-                g = bx - self.curvature * (bx - np.arctan(bx)) - target
-                dg = 1 - self.curvature * (1 - 1 / (1 + bx**2))
-                bx = bx - g / dg
-            with np.errstate(divide="ignore", invalid="ignore"):
-                b = np.where(cap > 0, c / (self.shape * cap), np.inf)
-                return bx / b, cap
-        if self.model == "table":
-            grid = np.radians(np.linspace(0.0, 30.0, 301))
-            forces = self._table_force(grid, np.asarray(fz, dtype=float)[..., None])
-            i = np.argmax(forces, axis=-1)
-            return grid[i], np.take_along_axis(forces, i[..., None], -1)[..., 0]
-        if self.model == "linear":
-            with np.errstate(divide="ignore", invalid="ignore"):
-                return np.where(c > 0, cap / c, np.inf), cap
-        return np.full(np.shape(fz), np.inf), cap
-
     def lateral(self, alpha, fz):
         """Lateral force (N) of one tyre at slip angle ``alpha`` (rad) and load ``fz`` (N)."""
         return self.lateral_at(alpha, self.prepare(fz))

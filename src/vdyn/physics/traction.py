@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from vdyn.physics.loads import longitudinal_transfer
+
 
 def drive_torque_shift(tire_radius, final_drive_ratio, track, axle_roll_stiffness, total_roll_stiffness):
     """Lateral load shift per unit tractive force on a solid drive axle, W_y/F_x.
@@ -48,7 +50,8 @@ def max_tractive_force(weight, static_drive_load, cg_height, wheelbase, mu, *, r
 def dynamic_drive_axle_load(static_drive_load, weight, cg_height, wheelbase, tractive_force, *, rear):
     """Drive-axle load while accelerating at a_x = F_x/W: W_s ± (h/L)·F_x (eq. 2-19)."""
     sign = 1.0 if rear else -1.0
-    return static_drive_load + sign * cg_height / wheelbase * tractive_force
+    ax_g = np.asarray(tractive_force) / weight
+    return static_drive_load + sign * longitudinal_transfer(weight, cg_height, wheelbase, ax_g)
 
 
 def gradeability(static_drive_share, cg_height, wheelbase, mu, *, rear=None, shift=0.0, rolling_resistance=0.0):
