@@ -92,7 +92,8 @@ def evaluate(loaded: LoadedSpec, checks: list[tuple[int, Check]], evaluator: Eva
             summary = evaluator.summary(loaded, command, c.options)
         except InputError as exc:
             if exc.source == "vdyn":  # a bad option value of this check
-                problems += [Problem(f"checks[{i}].{p.key.lstrip('-')}" if not p.key.startswith("options") else f"checks[{i}].{p.key}", p.message) for p in exc.problems]
+                problems += [Problem(f"checks[{i}].options.{p.key.lstrip('-').removeprefix('options.')}", p.message)
+                             for p in exc.problems]
                 continue
             raise
         if key not in summary:
