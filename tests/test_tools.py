@@ -114,6 +114,8 @@ def test_new_templates_validate_and_run_every_calculator(template, tmp_path):
     vdyn("validate", str(out), check=True)
     for command in ("traction", "brake-efficiency", "understeer", "handling-diagram"):
         vdyn(command, str(out), "-f", "json", check=True)
+    envelope = json.loads(vdyn("combined-braking-envelope", str(out), "--decels", "0,0.2", "-f", "json", check=True).stdout)
+    assert envelope["summary"]["max_lateral_acceleration_g"] > 0.5
     assert vdyn("check", str(out)).returncode == 0
     assert vdyn("new", "--template", "bus").returncode == 2
 
