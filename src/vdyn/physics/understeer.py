@@ -1,5 +1,8 @@
 """Linear steady-state cornering: the understeer budget and the bicycle-model responses
-(Gillespie ch. 6, eqs 6-15 … 6-50; BMA4723 slides ch. 6).
+(Gillespie ch. 6; BMA4723 slides ch. 6, "High Speed Cornering" and "Static Margin").
+
+The reference excerpt of Gillespie has no chapter 6, so the formulas below are cited by the
+slide (or Gillespie section) they come from rather than by equation number.
 
 Units: gradients are rad per (m/s^2) (the renderer shows deg/g), stiffnesses N/rad, loads N.
 "Axle" quantities are both tyres together; M_f = W_f/g is the front axle's mass share.
@@ -13,7 +16,7 @@ from vdyn import G0
 
 
 def gradient_tires(front_axle_load, rear_axle_load, front_axle_stiffness, rear_axle_stiffness):
-    """K_tires = W_f/C_f − W_r/C_r (eq. 6-22; axle load over axle cornering stiffness), per g."""
+    """K_tires = W_f/C_f − W_r/C_r (slides: "Understeer Gradient"; axle load over axle cornering stiffness), per g."""
     return (front_axle_load / front_axle_stiffness - rear_axle_load / rear_axle_stiffness) / G0
 
 
@@ -21,23 +24,23 @@ def gradient_camber(front_camber_ratio, rear_camber_ratio, front_camber_per_roll
     """K_camber = (C_γf/C_αf)·dγ_f/da_y − (C_γr/C_αr)·dγ_r/da_y, dγ/da_y = (dγ/dφ)·(dφ/da_y).
 
     Camber toward the outside of the turn makes a camber thrust outward that the tyre must
-    cancel with extra slip: understeer at the front, oversteer at the rear (eq. 6-41).
+    cancel with extra slip: understeer at the front, oversteer at the rear (Gillespie ch. 6, "Camber Change").
     """
     return (front_camber_ratio * front_camber_per_roll - rear_camber_ratio * rear_camber_per_roll) * roll_gradient
 
 
 def gradient_roll_steer(front_roll_steer, rear_roll_steer, roll_gradient):
-    """K_rs = (ε_f − ε_r)·dφ/da_y (eq. 6-44); ε > 0 steers toward the outside of the turn."""
+    """K_rs = (ε_f − ε_r)·dφ/da_y (Gillespie ch. 6, "Roll Steer"); ε > 0 steers toward the outside of the turn."""
     return (front_roll_steer - rear_roll_steer) * roll_gradient
 
 
 def gradient_compliance_steer(front_compliance, rear_compliance, front_axle_load, rear_axle_load):
-    """K_lfcs = A_f·W_f − A_r·W_r (eq. 6-46), A = steer per unit axle lateral force, per g."""
+    """K_lfcs = A_f·W_f − A_r·W_r (Gillespie ch. 6, "Lateral Force Compliance Steer"), A = steer per unit axle lateral force, per g."""
     return (front_compliance * front_axle_load - rear_compliance * rear_axle_load) / G0
 
 
 def gradient_aligning_torque(front_axle_load, pneumatic_trail, steering_stiffness):
-    """K_at = W_f·p/K_s (eq. 6-48): the front aligning torque F_yf·p twists the steering
+    """K_at = W_f·p/K_s (Gillespie ch. 6, "Aligning Torque"): the front aligning torque F_yf·p twists the steering
     system of stiffness K_s, steering the wheels out of the turn."""
     return front_axle_load * pneumatic_trail / steering_stiffness / G0
 
@@ -48,24 +51,24 @@ def gradient_load_transfer(axle_load, stiffness_static, stiffness_outer, stiffne
     With per-wheel loads shifted ±dF at the reference a_y, the axle stiffness becomes
     C_out + C_in instead of 2·C(F_z); where the stiffness is concave in load this is less,
     so the axle slips more: W/(C_out + C_in) − W/(2·C) per g (the secant form of
-    Gillespie's K_llt, eq. 6-40, which assumes a quadratic C(F_z)). The understeer
+    Gillespie's K_llt ("Roll Moment Distribution"), which assumes a quadratic C(F_z)). The understeer
     contribution is the front value minus the rear value. Exactly 0 for a constant stiffness.
     """
     return axle_load / G0 * (1.0 / (stiffness_outer + stiffness_inner) - 1.0 / (2.0 * stiffness_static))
 
 
 def characteristic_speed(wheelbase, gradient):
-    """V_char = sqrt(57.3·L·g/K) for K > 0 (eq. 6-26), i.e. sqrt(L/K) with K in rad/(m/s^2)."""
+    """V_char = sqrt(57.3·L·g/K) for K > 0 (slides: "Characteristic Speed"), i.e. sqrt(L/K) with K in rad/(m/s^2)."""
     return np.sqrt(wheelbase / gradient) if gradient > 0 else None
 
 
 def critical_speed(wheelbase, gradient):
-    """V_crit = sqrt(−57.3·L·g/K) for K < 0 (eq. 6-27)."""
+    """V_crit = sqrt(−57.3·L·g/K) for K < 0 (slides: "Critical Speed")."""
     return np.sqrt(-wheelbase / gradient) if gradient < 0 else None
 
 
 def neutral_steer_point_behind_cg(a, b, front_axle_stiffness, rear_axle_stiffness):
-    """Distance e of the neutral steer point behind the CG (eq. 6-50).
+    """Distance e of the neutral steer point behind the CG (slides: "Static Margin").
 
     A side force at the NSP gives equal slip at both axles: C_f·(a + e) = C_r·(b − e),
     so e = (C_r·b − C_f·a)/(C_f + C_r). The static margin is e/L.
@@ -74,12 +77,12 @@ def neutral_steer_point_behind_cg(a, b, front_axle_stiffness, rear_axle_stiffnes
 
 
 def steer_angle(wheelbase, radius, gradient, ay):
-    """δ = L/R + K·a_y (eq. 6-23), radians."""
+    """δ = L/R + K·a_y (slides: "Understeer Gradient", δ = 57.3 L/R + K a_y), radians."""
     return wheelbase / radius + gradient * np.asarray(ay)
 
 
 def lateral_acceleration_gain(speed, wheelbase, gradient):
-    """a_y/δ = V²/(L + K·V²) (eq. 6-28), (m/s^2)/rad; NaN at or beyond the critical speed."""
+    """a_y/δ = V²/(L + K·V²) (slides: "Lateral Acceleration Gain"), (m/s^2)/rad; NaN at or beyond the critical speed."""
     v2 = np.asarray(speed, dtype=float) ** 2
     denom = wheelbase + gradient * v2
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -87,7 +90,7 @@ def lateral_acceleration_gain(speed, wheelbase, gradient):
 
 
 def yaw_velocity_gain(speed, wheelbase, gradient):
-    """r/δ = V/(L + K·V²) (eq. 6-30), 1/s; NaN at or beyond the critical speed."""
+    """r/δ = V/(L + K·V²) (slides: "Yaw Velocity Gain"), 1/s; NaN at or beyond the critical speed."""
     v = np.asarray(speed, dtype=float)
     denom = wheelbase + gradient * v**2
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -95,7 +98,7 @@ def yaw_velocity_gain(speed, wheelbase, gradient):
 
 
 def sideslip_angle(speed, radius, b, rear_axle_load, rear_axle_stiffness):
-    """β = b/R − (W_r/C_r)·V²/(g·R) at the CG (eq. 6-31), radians."""
+    """β = b/R − (W_r/C_r)·V²/(g·R) at the CG (slides: "Sideslip angle"), radians."""
     v2 = np.asarray(speed, dtype=float) ** 2
     return b / radius - rear_axle_load / rear_axle_stiffness * v2 / (G0 * radius)
 
