@@ -58,7 +58,7 @@ def gradeability(static_drive_share, cg_height, wheelbase, mu, *, rear=None, shi
     """Steepest grade (tan theta) climbable at steady speed, traction limited.
 
     On a grade theta the drive-axle load is W·(s·cos theta ± (h/L)·sin theta), s the static
-    share of the drive axle (eq. 1-10, CG-height term included: + for a rear axle, − for a
+    share of the drive axle (Gillespie ch. 1, "Loads on Grades", CG-height term included: + for a rear axle, − for a
     front one); the tractive force must carry W·(sin theta + f_r·cos theta). With the same
     traction limit as :func:`max_tractive_force`::
 
