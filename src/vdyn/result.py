@@ -10,6 +10,8 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
+from vdyn import G0
+
 
 @dataclass(frozen=True)
 class Kind:
@@ -32,7 +34,7 @@ _IN = 0.0254  # m
 _PSI = 6894.757293168361  # Pa
 _MPH = 0.44704  # m/s
 _DEG = math.pi / 180.0  # rad
-_G = 9.80665  # m/s^2
+_G = G0  # m/s^2
 
 KINDS: dict[str, Kind] = {
     "force": Kind("n", 1.0, "lbf", 1 / _LBF),
@@ -51,6 +53,14 @@ KINDS: dict[str, Kind] = {
     "text": Kind("", 1.0, "", 1.0),
     "flag": Kind("", 1.0, "", 1.0),
 }
+
+
+def finite_or_none(x: Any) -> float | None:
+    """A float, or ``None`` where it is not finite: what cannot be computed is null, never NaN."""
+    if x is None:
+        return None
+    x = float(x)
+    return x if math.isfinite(x) else None
 
 
 @dataclass(frozen=True)

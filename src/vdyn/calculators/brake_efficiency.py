@@ -7,7 +7,7 @@ import numpy as np
 from vdyn import G0
 from vdyn.calculators.needs import Chassis, Needs
 from vdyn.physics import braking as phys
-from vdyn.result import Column, Result
+from vdyn.result import Column, Result, finite_or_none
 from vdyn.spec.loader import LoadedSpec
 
 #: Default front application pressures: 500 kPa to 10 MPa in 500 kPa steps.
@@ -77,7 +77,7 @@ def brake_efficiency(loaded: LoadedSpec, *, mu: float | None = None, pressures: 
         notes.append("rear wheels lift at the highest pressures: their braking coefficient is left empty")
     rows = [
         [float(p[i]), float(rear_p[i]), float(ff[i]), float(fr[i]), float(decel[i]) * G0,
-         float(wf[i]), float(wr[i]), _num(mu_f[i]), _num(mu_r[i]), _num(eff[i])]
+         float(wf[i]), float(wr[i]), finite_or_none(mu_f[i]), finite_or_none(mu_r[i]), finite_or_none(eff[i])]
         for i in range(p.size)
     ]
 
@@ -111,7 +111,3 @@ def brake_efficiency(loaded: LoadedSpec, *, mu: float | None = None, pressures: 
     ]
     return Result("brake-efficiency", loaded.spec.name, loaded.source, summary, COLUMNS, rows, notes)
 
-
-def _num(x) -> float | None:
-    x = float(x)
-    return x if np.isfinite(x) else None

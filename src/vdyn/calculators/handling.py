@@ -11,7 +11,7 @@ from vdyn.calculators.cornering import CorneringSetup
 from vdyn.calculators.needs import Needs
 from vdyn.physics import handling as phys
 from vdyn.physics.solve import first_failure
-from vdyn.result import Column, Result
+from vdyn.result import Column, Result, finite_or_none
 from vdyn.spec.loader import LoadedSpec
 
 DEFAULT_RADIUS = 100.0  # m, when neither --radius nor --speed is given
@@ -196,8 +196,8 @@ def handling_diagram(loaded: LoadedSpec, *, mu: float | None = None, levels: lis
         v = math.sqrt(v2[i]) if speed is None else speed
         steer = (model.L / r + diff) if r else (0.0 if yi == 0 else None)
         rows.append([
-            yi * G0, af[i], ar[i], diff, _num((dfront[i] - drear[i]) / G0),
-            _num(math.sqrt(vc2[i]) if np.isfinite(vc2[i]) else None), steer, v, r,
+            yi * G0, af[i], ar[i], diff, finite_or_none((dfront[i] - drear[i]) / G0),
+            finite_or_none(math.sqrt(vc2[i]) if np.isfinite(vc2[i]) else None), steer, v, r,
             bool(s1[i] > 0 and s2[i] > 0),
         ])
     return Result("handling-diagram", loaded.spec.name, loaded.source, summary, HANDLING_COLUMNS, rows, notes,
@@ -215,11 +215,4 @@ def psi_rows(model: HandlingModel, limit: float) -> list[list]:
             y = axle.psi(grid, y)
         shifted = np.maximum.accumulate(grid + axle.shift(y))
         out.append(np.interp(grid, shifted, y, left=np.nan, right=np.nan))
-    return [[float(a), _num(f), _num(r)] for a, f, r in zip(grid, out[0], out[1], strict=True)]
-
-
-def _num(x):
-    if x is None:
-        return None
-    x = float(x)
-    return x if math.isfinite(x) else None
+    return [[float(a), finite_or_none(f), finite_or_none(r)] for a, f, r in zip(grid, out[0], out[1], strict=True)]

@@ -7,7 +7,7 @@ import math
 from vdyn import G0
 from vdyn.calculators.needs import Chassis, Needs
 from vdyn.physics import traction as phys
-from vdyn.result import Column, Result
+from vdyn.result import Column, Result, finite_or_none
 from vdyn.spec.loader import LoadedSpec
 
 CONFIGURATIONS = ("rwd-solid-open", "rwd-locked", "fwd-solid-open", "fwd-locked", "awd")
@@ -31,10 +31,6 @@ def own_configuration(spec) -> str | None:
     open_solid = (d.axle or "solid") == "solid" and (d.differential or "open") == "open"
     return f"{prefix}-solid-open" if open_solid else f"{prefix}-locked"
 
-
-def _finite(x) -> float | None:
-    x = float(x)
-    return x if math.isfinite(x) else None
 
 
 def traction(loaded: LoadedSpec, *, mu: float | None = None) -> Result:
@@ -76,8 +72,8 @@ def traction(loaded: LoadedSpec, *, mu: float | None = None) -> Result:
             grade = phys.gradeability(static / car.weight, car.cg_height, car.wheelbase, mu, rear=rear, shift=shift, rolling_resistance=fr)
             if not math.isfinite(float(force)):
                 notes.append(f"{config}: the front axle lifts before the rear tyres reach their traction limit")
-        f = _finite(force)
-        rows.append([config, f, None if f is None else f / car.weight * G0, _finite(load) if f is not None else None, _finite(grade)])
+        f = finite_or_none(force)
+        rows.append([config, f, None if f is None else f / car.weight * G0, finite_or_none(load) if f is not None else None, finite_or_none(grade)])
 
     own = own_configuration(spec)
     row = next((r for r in rows if r[0] == own), [own, None, None])

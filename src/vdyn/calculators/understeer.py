@@ -8,7 +8,7 @@ from vdyn import G0
 from vdyn.calculators.cornering import CorneringSetup
 from vdyn.calculators.needs import Needs
 from vdyn.physics import understeer as phys
-from vdyn.result import Column, Result
+from vdyn.result import Column, Result, finite_or_none
 from vdyn.spec.loader import LoadedSpec
 
 DEFAULT_SPEEDS = [v / 3.6 for v in range(0, 201, 10)]  # 0:200:10 km/h
@@ -99,7 +99,7 @@ def understeer(loaded: LoadedSpec, *, radius: float | None = None, speeds: list[
         setup.notes.append("gains are empty at and above the critical speed (no stable steady state)")
     rows = [
         [float(v[i]), float(phys.steer_angle(L, radius, k, ay_rows[i])), L / radius, float(ay_rows[i]),
-         _num(a_gain[i]), _num(r_gain[i]), float(phys.sideslip_angle(v[i], radius, car.b, setup.rear_load, 2 * cr))]
+         finite_or_none(a_gain[i]), finite_or_none(r_gain[i]), float(phys.sideslip_angle(v[i], radius, car.b, setup.rear_load, 2 * cr))]
         for i in range(v.size)
     ]
     if setup.front_track is not None:
@@ -125,7 +125,3 @@ def understeer(loaded: LoadedSpec, *, radius: float | None = None, speeds: list[
     ]
     return Result("understeer", loaded.spec.name, loaded.source, summary, COLUMNS, rows, setup.notes, side_by_side=True)
 
-
-def _num(x) -> float | None:
-    x = float(x)
-    return x if np.isfinite(x) else None

@@ -12,6 +12,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from vdyn import G0
+
 #: psi(alpha, y) -> psi, broadcasting alpha (rad) against level y (a_y/g)
 PsiFunction = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
@@ -77,14 +79,14 @@ def slopes(alpha_of: Callable[[np.ndarray], np.ndarray], levels, delta: float = 
     return np.where(np.isfinite(up), central, backward)
 
 
-def critical_speed_squared(wheelbase, dadpsi_front, dadpsi_rear, g=9.80665):
+def critical_speed_squared(wheelbase, dadpsi_front, dadpsi_rear, g=G0):
     """V_c² = g·L / ((dα/dψ)_R − (dα/dψ)_F) (eq. 13) where positive (local oversteer), else NaN."""
     denom = np.asarray(dadpsi_rear) - np.asarray(dadpsi_front)
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(denom > 0, g * wheelbase / denom, np.nan)
 
 
-def stability_margins(a, b, k, wheelbase, speed_squared, dadpsi_front, dadpsi_rear, g=9.80665):
+def stability_margins(a, b, k, wheelbase, speed_squared, dadpsi_front, dadpsi_rear, g=G0):
     """The two stability conditions of LR 314 appendix 6.2 (eqs 16–17 of the main text).
 
     From the 2-DOF perturbation equations at constant speed and steer, with axle slopes
