@@ -116,11 +116,12 @@ def rising_slip(tire: Tire, required, loads, bfcs, iterations: int = 8, curves=N
     return _rising_slips(lambda x, many=False: axle_force(curves, x, many=many)[0], req, iterations)
 
 
-def _rising_slips(force, req, iterations: int = 8, groups: int = 1):
-    """:func:`rising_slip` for ``groups`` independent sets of states at once (the leading axis
-    of ``req``, one per axle when ``groups`` is 2): each set stops refining once all its
-    states are solved, as it would on its own. ``force(x, many)`` gives the side forces at
-    angles ``x`` shaped like ``req`` (``many``: ``x`` is a grid of angles for every state)."""
+def _rising_slips(force, req, iterations: int = 8):
+    """:func:`rising_slip` for states of any shape at once (one per axle and state when the
+    leading axis is the axle): every state refines on its own and stops once solved, so its
+    answer does not depend on the states solved beside it. ``force(x, many)`` gives the side
+    forces at angles ``x`` shaped like ``req`` (``many``: ``x`` is a grid of angles for every
+    state)."""
     grid_force = force(ALPHA_GRID, many=True)
     reached = grid_force >= req[..., None]
     reached[..., 0] |= req <= 1e-6  # N: no slip needed
@@ -130,54 +131,35 @@ def _rising_slips(force, req, iterations: int = 8, groups: int = 1):
     lo, hi = ALPHA_GRID[jl], ALPHA_GRID[j]
     f_lo = np.take_along_axis(grid_force, jl[..., None], -1)[..., 0] - req
     f_hi = np.take_along_axis(grid_force, j[..., None], -1)[..., 0] - req
-    side = np.zeros(req.shape)
-    saved = np.seterr(divide="ignore", invalid="ignore")
-    try:
-        lo, f_lo, hi, f_hi, side = _illinois(force, req, lo, f_lo, hi, f_hi, side, iterations, groups)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lo, f_lo, hi, f_hi = _illinois(force, req, lo, f_lo, hi, f_hi, iterations)
         last = np.where(f_hi > f_lo, hi - f_hi * (hi - lo) / (f_hi - f_lo), hi)  # a last regula-falsi step
-    finally:
-        np.seterr(**saved)
     alpha = np.where(j == 0, 0.0, np.minimum(np.fmax(last, lo), hi))
     return np.where(ok, alpha, np.nan)
 
 
-def _illinois(force, req, lo, f_lo, hi, f_hi, side, iterations, groups):
-    """The Illinois steps of :func:`_rising_slips` (brackets in, brackets out)."""
+def _illinois(force, req, lo, f_lo, hi, f_hi, iterations):
+    """The Illinois steps of :func:`_rising_slips` (brackets in, brackets out); a state
+    keeps its bracket once its force is within the tolerance."""
     tolerance = 1e-7 * np.maximum(np.abs(req), 1.0)
-    running = np.ones(groups, dtype=bool)  # the sets still refining
-    shape = (groups,) + (1,) * (req.ndim - 1) if groups > 1 else ()
+    side = np.zeros(req.shape)
+    running = np.ones(req.shape, dtype=bool)  # the states still refining
     for _ in range(iterations):
         x = np.where(f_hi != f_lo, hi - f_hi * (hi - lo) / (f_hi - f_lo), 0.5 * (lo + hi))
         x = np.minimum(np.fmax(x, lo), hi)  # NaN to the low end (lo ≥ 0), as nan_to_num then clip
         fx = force(x) - req
         up = fx >= 0
         # Illinois: halve the stale end's value when the same end is kept twice
-        new_f_lo = np.where(up & (side == 1), 0.5 * f_lo, f_lo)
-        new_f_hi = np.where(~up & (side == -1), 0.5 * f_hi, f_hi)
-        new = (
-            np.where(up, lo, x),
-            np.where(up, new_f_lo, fx),
-            np.where(up, x, hi),
-            np.where(up, fx, new_f_hi),
-            np.where(up, 1, -1),
-        )
-        solved = np.abs(fx) <= tolerance
-        if groups > 1:
-            if running.all():
-                lo, f_lo, hi, f_hi, side = new
-            else:
-                keep = running.reshape(shape)
-                lo, f_lo, hi, f_hi, side = (
-                    np.where(keep, a, b) for a, b in zip(new, (lo, f_lo, hi, f_hi, side), strict=True)
-                )
-            running = running & ~solved.reshape(groups, -1).all(axis=1)
-            if not running.any():  # every state of every set solved
-                break
-        else:
-            lo, f_lo, hi, f_hi, side = new
-            if np.all(solved):  # every state solved
-                break
-    return lo, f_lo, hi, f_hi, side
+        keep_lo, keep_hi = up & running, ~up & running
+        f_lo = np.where(keep_lo & (side == 1), 0.5 * f_lo, f_lo)
+        f_hi = np.where(keep_hi & (side == -1), 0.5 * f_hi, f_hi)
+        lo, f_lo = np.where(keep_hi, x, lo), np.where(keep_hi, fx, f_lo)
+        hi, f_hi = np.where(keep_lo, x, hi), np.where(keep_lo, fx, f_hi)
+        side = np.where(running, np.where(up, 1, -1), side)
+        running &= ~(np.abs(fx) <= tolerance)
+        if not running.any():  # every state solved
+            break
+    return lo, f_lo, hi, f_hi
 
 
 def axle_slope(curves, alpha, h: float = 1e-5):
@@ -198,28 +180,22 @@ def _same_tire(a: Tire, b: Tire) -> bool:
 
 class WheelCurves:
     """The combined-slip curves of the four wheels (front outer, front inner, rear outer,
-    rear inner) of a batch of states, built in few goes: wheels with the same tyre share
-    one :class:`CombinedCurve` — a wheel with no longitudinal force in any state of the
-    batch keeps its own, evaluated by the pure curve as it would be alone. Forces are asked
-    per axle, both axles at once (a leading axis of 2)."""
+    rear inner) of a batch of states: one :class:`CombinedCurve` for the four when front
+    and rear have the same tyre, else one per axle. Every wheel state is sampled
+    (``sampled``, also where it carries no longitudinal force), so that a state's forces
+    do not depend on the states solved beside it. Forces are asked per axle, both axles at
+    once (a leading axis of 2)."""
 
     def __init__(self, car: Car, loads, bfcs):
         fz = np.stack([np.asarray(x, dtype=float) for x in loads])
         demand = np.stack([np.asarray(x, dtype=float) for x in bfcs]) * np.maximum(fz, 0.0)
-        pure = ~np.any(demand.reshape(4, -1) != 0, axis=1)
-        same = _same_tire(car.front, car.rear)
-        groups: dict[tuple[int, bool], list[int]] = {}
-        for w in range(4):
-            groups.setdefault((0 if w < 2 or same else 1, bool(pure[w])), []).append(w)
-        self.parts = []
-        for (tire, _), ws in groups.items():
-            idx = (
-                ws[0]
-                if len(ws) == 1
-                else (slice(ws[0], ws[-1] + 1) if ws == list(range(ws[0], ws[-1] + 1)) else np.array(ws))
-            )
-            rows = slice(ws[0], ws[0] + 1) if len(ws) == 1 else idx
-            self.parts.append((rows, CombinedCurve(car.rear if tire else car.front, fz[rows], demand[rows])))
+        if _same_tire(car.front, car.rear):
+            self.parts = [(slice(0, 4), CombinedCurve(car.front, fz, demand, sampled=True))]
+        else:
+            self.parts = [
+                (rows, CombinedCurve(tire, fz[rows], demand[rows], sampled=True))
+                for rows, tire in ((slice(0, 2), car.front), (slice(2, 4), car.rear))
+            ]
 
     def wheels(self, alpha, many: bool = False):
         """(F_y, locked) of the four wheels; ``alpha`` (2, …) gives each axle's slip angle
@@ -312,7 +288,7 @@ def _solve_at(car: Car, m, n, delta, beta, radius):
     st = _loads_and_forces(car, m, n, delta, beta, radius)
     wheels = WheelCurves(car, st["loads"], st["bfc"])
     st["wheels"] = wheels
-    alpha = _rising_slips(wheels.axles, np.stack([st["side_front"], st["side_rear"]]), groups=2)
+    alpha = _rising_slips(wheels.axles, np.stack([st["side_front"], st["side_rear"]]))
     st["alpha_front"], st["alpha_rear"] = alpha[0], alpha[1]
     return st
 

@@ -67,8 +67,8 @@ def envelope_summary(car: Car, radius: float, decels, n_max, why) -> dict[str, f
     for): the constant-speed limit n0, the largest controllable deceleration, the first
     deceleration at which the cornering limit has fallen 10 % below n0, the share of the
     largest deceleration that is, and where the limit changes from spin to plough. Each
-    crossing is bracketed on a fixed 0.01 g grid (the rows are reused when they are that
-    grid) and refined on sub-grids, all crossings in one solve."""
+    crossing is bracketed on a fixed 0.01 g grid (the rows are reused where they are its
+    first points) and refined on sub-grids, all crossings in one solve."""
 
     def controllable(ms):  # control at some cornering level: it holds as the cornering level goes to 0
         return feasible(quasi_steady_state(car, np.asarray(ms), np.zeros(np.shape(ms)), radius))
@@ -78,10 +78,7 @@ def envelope_summary(car: Car, radius: float, decels, n_max, why) -> dict[str, f
     if m_max is None:
         m_max = top
     grid = np.arange(0.0, m_max + 1e-12, SUMMARY_STEP)
-    if decels.size >= grid.size and np.allclose(decels[: grid.size], grid, atol=1e-12):
-        n_grid, why_grid = np.asarray(n_max[: grid.size]), np.asarray(why[: grid.size])
-    else:
-        n_grid, why_grid = max_cornering(car, grid, radius)[:2]
+    n_grid, why_grid = _on_grid(car, radius, grid, np.asarray(decels, dtype=float), n_max, why)
     n0 = float(n_grid[0]) if grid.size else float("nan")
 
     m10 = switch = None
@@ -115,6 +112,20 @@ def envelope_summary(car: Car, radius: float, decels, n_max, why) -> dict[str, f
         "max_deceleration_share_at_10pct_lateral_loss": share,
         "spin_to_plough_deceleration": None if switch is None else switch * G0,
     }
+
+
+def _on_grid(car: Car, radius: float, grid, decels, n_max, why):
+    """(n, failure) of :func:`max_cornering` on the summary's deceleration ``grid``: the rows
+    already solved (``decels`` with their ``n_max``, ``why``) where they are the grid's first
+    points, the rest of the grid solved here."""
+    same = min(grid.size, decels.size)
+    match = np.isclose(decels[:same], grid[:same], rtol=0.0, atol=1e-12)
+    k = same if match.all() else int(np.argmin(match))
+    n_grid, why_grid = np.asarray(n_max[:k], dtype=float), np.asarray(why[:k])
+    if k < grid.size:
+        n_rest, why_rest = max_cornering(car, grid[k:], radius)[:2]
+        n_grid, why_grid = np.concatenate([n_grid, n_rest]), np.concatenate([why_grid, why_rest])
+    return n_grid, why_grid
 
 
 def steer_states(car: Car, m, n_max, radius: float, step: float = 0.02):

@@ -126,7 +126,10 @@ class CombinedCurve:
     one shape) by the explicit parameterisation of the module docstring — the rising branch
     of the master curve, then for a peaked curve its falling branch up to the fold, where
     the slip angle stops growing (beyond it no stable state carries the demand: the wheel
-    locks) — and evaluated at any slip angles by :meth:`at`.
+    locks) — and evaluated at any slip angles by :meth:`at`. Where no wheel carries a
+    longitudinal force the pure curve is evaluated instead, unless ``sampled`` asks for the
+    sampled curve whatever the demands (then a wheel state gives the same force in any
+    batch: its answer never depends on the states solved beside it).
     """
 
     def __new__(cls, tire: Tire, *args, **kwargs):
@@ -137,11 +140,11 @@ class CombinedCurve:
             return own(*args, **kwargs)
         return super().__new__(cls)
 
-    def __init__(self, tire: Tire, fz, demand, prepared=None):
+    def __init__(self, tire: Tire, fz, demand, prepared=None, sampled: bool = False):
         prepared = tire.prepare(fz) if prepared is None else prepared
         fz = prepared[0]
         fb = np.abs(np.broadcast_to(np.asarray(demand, dtype=float), np.shape(fz)))
-        self.pure = bool(np.all(fb == 0))
+        self.pure = not sampled and bool(np.all(fb == 0))
         self.tire, self.prepared = tire, prepared
         self.fz = fz
         self.sliding = tire.sliding * fz

@@ -231,9 +231,10 @@ class TirTire(Tire):
         a = np.broadcast_to(np.where(after, alphas, alphas[peak]), values.shape)[..., ::-1]
         return np.tan(interp_rows(force, x, a))
 
-    def combined_curve(self, fz, demand, prepared=None):
-        """The wheel's side force against slip angle at a fixed braking or drive force."""
-        return TirCombinedCurve(self, fz, demand)
+    def combined_curve(self, fz, demand, prepared=None, sampled: bool = False):
+        """The wheel's side force against slip angle at a fixed braking or drive force
+        (``sampled``: read off the table even where no wheel carries a longitudinal force)."""
+        return TirCombinedCurve(self, fz, demand, sampled)
 
     # ---- notes --------------------------------------------------------------------------
     def range_notes(self) -> list[str]:
@@ -333,13 +334,13 @@ class TirCombinedCurve:
     other turn) gets the mirror image: the axle-mean tyre is odd in α.
     """
 
-    def __init__(self, tire: TirTire, fz, demand):
+    def __init__(self, tire: TirTire, fz, demand, sampled: bool = False):
         from vdyn.physics.tires.combined import monotone_slopes
 
         fz = np.maximum(np.asarray(fz, dtype=float), 0.0)
         fb = np.abs(np.broadcast_to(np.asarray(demand, dtype=float), fz.shape))
         self.tire, self.fz = tire, fz
-        self.pure = bool(np.all(fb == 0))
+        self.pure = not sampled and bool(np.all(fb == 0))
         fz_e, scale = tire._load(fz)
         self.scale = scale
         if self.pure:
