@@ -144,3 +144,31 @@ def test_master_curve_inverts_the_lateral_curve_for_the_combined_solver():
             curve = CombinedCurve(t, np.array([FZ]), np.array([0.3 * FZ]))
             fy, locked = curve.at(np.array([math.radians(3.0)]))
             assert not locked[0] and 0 < fy[0] < float(t.lateral(math.radians(3.0), FZ))
+
+
+@pytest.mark.parametrize(("mu", "sliding"), [(0.52, 0.23), (1.0, 0.8), (0.9, 0.1), (1.0, 1.0), (1.0, 0.999)])
+def test_parabolic_lambda_is_the_closed_form_inverse_of_the_ratio(mu, sliding):
+    peak = float(brush.parabolic_peak(mu, sliding))
+    top = float(brush.parabolic_ratio(np.array(peak), mu, sliding))
+    lam = np.linspace(0.0, peak, 401)
+    rising = brush.parabolic_lambda(brush.parabolic_ratio(lam, mu, sliding), mu, sliding, rising=True)
+    # forward of the inverse is the target to rounding; the root itself to the conditioning
+    # of the cubic (a double root at the peak)
+    target = brush.parabolic_ratio(lam, mu, sliding)
+    assert np.max(np.abs(brush.parabolic_ratio(rising, mu, sliding) - target)) < 1e-14
+    assert np.all(np.abs(rising - lam)[lam < 0.9 * peak] < 1e-12)
+    # the same roots as bisection of the ratio (which, at the peak's double or triple root,
+    # is the less accurate one)
+    bisected = brush._bisect(lambda x: brush.parabolic_ratio(x, mu, sliding), target, 0.0, peak)
+    assert np.max(np.abs(rising - bisected)[lam < 0.9 * peak]) < 1e-12
+    if peak < 1.0:
+        lam = np.linspace(peak, 1.0, 401)
+        target = brush.parabolic_ratio(lam, mu, sliding)
+        falling = brush.parabolic_lambda(target, mu, sliding, rising=False)
+        assert np.max(np.abs(brush.parabolic_ratio(falling, mu, sliding) - target)) < 1e-14
+        assert np.all((falling >= peak) & (falling <= 1.0))
+        inner = (lam > peak + 0.1 * (1 - peak)) & (lam < 1.0 - 0.1 * (1 - peak))
+        assert np.all(np.abs(falling - lam)[inner] < 1e-9)
+    # out-of-range targets are held at the branch's ends
+    assert brush.parabolic_lambda(np.array([2.0 * top]), mu, sliding)[0] == pytest.approx(peak, abs=1e-6)
+    assert brush.parabolic_lambda(np.array([0.0]), mu, sliding)[0] == 0.0

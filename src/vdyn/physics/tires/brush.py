@@ -96,6 +96,57 @@ def parabolic_peak(mu, sliding_mu):
     return mu / (3.0 * mu - 2.0 * sliding_mu)
 
 
+def parabolic_lambda(target, mu, sliding_mu, rising: bool = True, polish: int = 2):
+    """λ where :func:`parabolic_ratio` = ``target`` (F/F_z) on the rising (0 ≤ λ ≤ λ*) or
+    the falling (λ* ≤ λ ≤ 1) branch: the roots of the cubic in closed form.
+
+    F/F_z = Aλ³ + Bλ² + Cλ with A = 3μ₀ − 2μ_s (> 0, as μ_s ≤ μ₀), B = 3μ_s − 6μ₀,
+    C = 3μ₀. With λ = x − B/(3A) the cubic is x³ + p·x + q = 0, p = (3AC − B²)/(3A²),
+    q = (2B³ − 9ABC)/(27A³) − target/A. Between the values at λ = 1 (μ_s, the local
+    minimum) and at λ* (the peak) it has three real roots, x_k = 2·sqrt(−p/3)·cos(φ − 2πk/3),
+    φ = acos((3q/(2p))·sqrt(−3/p))/3: the smallest (k = 2) is the rising branch, the middle
+    one (k = 1) the falling branch. Below μ_s only the rising root is real: Cardano's
+    x = cbrt(−q/2 + sqrt(D)) + cbrt(−q/2 − sqrt(D)), D = q²/4 + p³/27. ``polish`` Newton
+    steps then take the residual to rounding (bisection decides where that fails).
+
+    Parameters
+    ----------
+    target : array_like
+        F/F_z to reach (-); clipped to the branch's range.
+    mu, sliding_mu : float
+        μ₀ (adhesion) and μ_s (sliding) (-), μ_s ≤ μ₀.
+    rising : bool
+        Which branch.
+    """
+    a, b, c = 3.0 * mu - 2.0 * sliding_mu, 3.0 * sliding_mu - 6.0 * mu, 3.0 * mu
+    peak = mu / a
+    top = float(parabolic_ratio(np.array(peak), mu, sliding_mu))
+    lo, hi = (0.0, peak) if rising else (peak, 1.0)
+    t = np.clip(np.asarray(target, dtype=float), 0.0 if rising else sliding_mu, top)
+    p = (3.0 * a * c - b * b) / (3.0 * a * a)
+    q = (2.0 * b**3 - 9.0 * a * b * c) / (27.0 * a**3) - t / a
+    with np.errstate(invalid="ignore"):
+        root_d = np.sqrt(np.maximum(q * q / 4.0 + p**3 / 27.0, 0.0))
+        cardano = np.cbrt(-q / 2.0 + root_d) + np.cbrt(-q / 2.0 - root_d)
+        if p < 0:
+            r = 2.0 * np.sqrt(-p / 3.0)
+            phi = np.arccos(np.clip(3.0 * q / (p * r), -1.0, 1.0)) / 3.0
+            trig = r * np.cos(phi - 2.0 * np.pi * (2 if rising else 1) / 3.0)
+            x = np.where(t >= sliding_mu, trig, cardano)
+        else:
+            x = cardano
+    lam = np.clip(x - b / (3.0 * a), lo, hi)
+    for _ in range(polish):
+        f = ((a * lam + b) * lam + c) * lam - t
+        slope = (3.0 * a * lam + 2.0 * b) * lam + c
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lam = np.clip(lam - np.where(np.abs(slope) > 1e-8, f / slope, 0.0), lo, hi)
+    bad = ~(np.abs(parabolic_ratio(lam, mu, sliding_mu) - t) <= 1e-12)
+    if np.any(bad):
+        lam = np.where(bad, _bisect(lambda x: parabolic_ratio(x, mu, sliding_mu), t, lo, hi), lam)
+    return lam
+
+
 def uniform_ratio(lam, mu, sliding_mu):
     """F/F_z against λ = 2C·σ/(μ₀F_z) ≥ 0, uniform pressure: μ₀λ/2 while the whole patch
     adheres (λ ≤ 1), then μ₀/(2λ) + μ_s(1 − 1/λ): the adhesion length is l/λ (c·σ·d reaches
@@ -226,7 +277,7 @@ class BrushTire(Tire):
             lam = np.where(target <= 0.5 * mu, 2.0 * target / mu, beyond)
             lam = np.minimum(lam, peak)
         else:
-            lam = _bisect(self._ratio, np.minimum(target, float(self._ratio(np.array(peak)))), 0.0, peak)
+            lam = parabolic_lambda(target, self.mu, self.sliding, rising=True)
         return self._sigma(lam, prepared)
 
     def falling_slip(self, prepared, force):
@@ -236,8 +287,7 @@ class BrushTire(Tire):
             with np.errstate(divide="ignore", invalid="ignore"):
                 lam = np.where(target > ms, (0.5 * self.mu - ms) / (target - ms), np.inf)
             return self._sigma(np.maximum(lam, 1.0), prepared)
-        peak = self._lam_peak()
-        lam = _bisect(self._ratio, np.maximum(target, ms), peak, 1.0)
+        lam = parabolic_lambda(target, self.mu, ms, rising=False)
         return self._sigma(np.where(target <= ms, np.inf, lam), prepared)
 
     def half_length(self) -> float | None:
