@@ -113,51 +113,93 @@ def rising_slip(tire: Tire, required, loads, bfcs, iterations: int = 8, curves=N
     """
     req = np.asarray(required, dtype=float)
     curves = axle_curves(tire, loads, bfcs) if curves is None else curves
-    return _rising_slips(lambda x, many=False: axle_force(curves, x, many=many)[0], req, iterations)
+    shape = np.broadcast(req, *(np.asarray(c.fz) for c in curves)).shape
+    req = np.broadcast_to(req, shape)
+
+    def force(x, rows):
+        return sum(c.over_rows(x, rows)[0] for c in curves)
+
+    return _rising_slips(force, req, iterations)
+
+
+GRID_CHUNKS = (slice(0, 9), slice(9, 17), slice(17, None))  # the grid is scanned in pieces: most roots are low
 
 
 def _rising_slips(force, req, iterations: int = 8):
     """:func:`rising_slip` for states of any shape at once (one per axle and state when the
     leading axis is the axle): every state refines on its own and stops once solved, so its
-    answer does not depend on the states solved beside it. ``force(x, many)`` gives the side
-    forces at angles ``x`` shaped like ``req`` (``many``: ``x`` is a grid of angles for every
-    state)."""
-    grid_force = force(ALPHA_GRID, many=True)
-    reached = grid_force >= req[..., None]
-    reached[..., 0] |= req <= 1e-6  # N: no slip needed
-    ok = reached.any(axis=-1)
-    j = np.argmax(reached, axis=-1)
-    jl = np.maximum(j - 1, 0)
-    lo, hi = ALPHA_GRID[jl], ALPHA_GRID[j]
-    f_lo = np.take_along_axis(grid_force, jl[..., None], -1)[..., 0] - req
-    f_hi = np.take_along_axis(grid_force, j[..., None], -1)[..., 0] - req
-    with np.errstate(divide="ignore", invalid="ignore"):
-        lo, f_lo, hi, f_hi = _illinois(force, req, lo, f_lo, hi, f_hi, iterations)
-        last = np.where(f_hi > f_lo, hi - f_hi * (hi - lo) / (f_hi - f_lo), hi)  # a last regula-falsi step
-    alpha = np.where(j == 0, 0.0, np.minimum(np.fmax(last, lo), hi))
-    return np.where(ok, alpha, np.nan)
+    answer does not depend on the states solved beside it. ``force(x, rows)`` gives the side
+    forces of the flattened states ``rows`` at angles ``x`` (len(rows), K).
+
+    The grid is scanned a piece at a time, each piece only for the states that have not
+    reached their force below it (the first crossing is the same as on the whole grid)."""
+    shape = np.shape(req)
+    req = np.asarray(req, dtype=float).reshape(-1)
+    size = req.size
+    j = np.zeros(size, dtype=int)  # the first grid angle that reaches (0: none, or no slip needed)
+    f_lo, f_hi = np.zeros(size), np.zeros(size)
+    ok = np.zeros(size, dtype=bool)
+    pending = np.arange(size)
+    below = np.zeros(0)  # the force at the last angle of the previous piece, per pending state
+    for part in GRID_CHUNKS:
+        if pending.size == 0:
+            break
+        angles = ALPHA_GRID[part]
+        first = part.start
+        grid_force = force(np.broadcast_to(angles, (pending.size, angles.size)), pending)
+        need = req[pending]
+        reached = grid_force >= need[:, None]
+        if first == 0:
+            reached[:, 0] |= need <= 1e-6  # N: no slip needed
+        hit = reached.any(axis=1)
+        k = np.argmax(reached[hit], axis=1)
+        rows = pending[hit]
+        ok[rows] = True
+        j[rows] = first + k
+        f_hi[rows] = grid_force[hit, k] - need[hit]
+        previous = grid_force[hit, np.maximum(k - 1, 0)]
+        if first > 0:
+            previous = np.where(k == 0, below[hit], previous)
+        f_lo[rows] = previous - need[hit]
+        below = grid_force[~hit, -1]
+        pending = pending[~hit]
+    lo, hi = ALPHA_GRID[np.maximum(j - 1, 0)], ALPHA_GRID[j]
+    refine = np.nonzero(ok & (j > 0))[0]
+    alpha = np.zeros(size)
+    if refine.size:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lo_r, f_lo_r, hi_r, f_hi_r = _illinois(
+                force, req[refine], refine, lo[refine], f_lo[refine], hi[refine], f_hi[refine], iterations
+            )
+            last = np.where(
+                f_hi_r > f_lo_r, hi_r - f_hi_r * (hi_r - lo_r) / (f_hi_r - f_lo_r), hi_r
+            )  # a last regula-falsi step
+        alpha[refine] = np.minimum(np.fmax(last, lo_r), hi_r)
+    return np.where(ok, alpha, np.nan).reshape(shape)
 
 
-def _illinois(force, req, lo, f_lo, hi, f_hi, iterations):
-    """The Illinois steps of :func:`_rising_slips` (brackets in, brackets out); a state
-    keeps its bracket once its force is within the tolerance."""
+def _illinois(force, req, rows, lo, f_lo, hi, f_hi, iterations):
+    """The Illinois steps of :func:`_rising_slips` for the states ``rows`` (brackets in,
+    brackets out); a state keeps its bracket once its force is within the tolerance, and only
+    the states still refining are evaluated."""
     tolerance = 1e-7 * np.maximum(np.abs(req), 1.0)
     side = np.zeros(req.shape)
-    running = np.ones(req.shape, dtype=bool)  # the states still refining
+    running = np.arange(req.size)  # the states still refining
     for _ in range(iterations):
-        x = np.where(f_hi != f_lo, hi - f_hi * (hi - lo) / (f_hi - f_lo), 0.5 * (lo + hi))
-        x = np.minimum(np.fmax(x, lo), hi)  # NaN to the low end (lo ≥ 0), as nan_to_num then clip
-        fx = force(x) - req
+        a, fa, b, fb = lo[running], f_lo[running], hi[running], f_hi[running]
+        x = np.where(fb != fa, b - fb * (b - a) / (fb - fa), 0.5 * (a + b))
+        x = np.minimum(np.fmax(x, a), b)  # NaN to the low end (lo ≥ 0), as nan_to_num then clip
+        fx = force(x[:, None], rows[running])[:, 0] - req[running]
         up = fx >= 0
+        stale = side[running]
         # Illinois: halve the stale end's value when the same end is kept twice
-        keep_lo, keep_hi = up & running, ~up & running
-        f_lo = np.where(keep_lo & (side == 1), 0.5 * f_lo, f_lo)
-        f_hi = np.where(keep_hi & (side == -1), 0.5 * f_hi, f_hi)
-        lo, f_lo = np.where(keep_hi, x, lo), np.where(keep_hi, fx, f_lo)
-        hi, f_hi = np.where(keep_lo, x, hi), np.where(keep_lo, fx, f_hi)
-        side = np.where(running, np.where(up, 1, -1), side)
-        running &= ~(np.abs(fx) <= tolerance)
-        if not running.any():  # every state solved
+        fa = np.where(up & (stale == 1), 0.5 * fa, fa)
+        fb = np.where(~up & (stale == -1), 0.5 * fb, fb)
+        lo[running], f_lo[running] = np.where(up, a, x), np.where(up, fa, fx)
+        hi[running], f_hi[running] = np.where(up, x, b), np.where(up, fx, fb)
+        side[running] = np.where(up, 1, -1)
+        running = running[~(np.abs(fx) <= tolerance[running])]
+        if running.size == 0:  # every state solved
             break
     return lo, f_lo, hi, f_hi
 
@@ -189,6 +231,7 @@ class WheelCurves:
     def __init__(self, car: Car, loads, bfcs):
         fz = np.stack([np.asarray(x, dtype=float) for x in loads])
         demand = np.stack([np.asarray(x, dtype=float) for x in bfcs]) * np.maximum(fz, 0.0)
+        self.size = int(np.prod(fz.shape[1:], dtype=int))  # states
         if _same_tire(car.front, car.rear):
             self.parts = [(slice(0, 4), CombinedCurve(car.front, fz, demand, sampled=True))]
         else:
@@ -216,6 +259,25 @@ class WheelCurves:
                 locked = np.empty((4,) + f.shape[1:], dtype=bool)
             fy[rows], locked[rows] = f, lk
         return fy, locked
+
+    def axle_rows(self, x, rows):
+        """Side forces (len(rows), K) of the flattened axle states ``rows`` (axle·N + state,
+        as the (2, N) axles of :meth:`axles`) at angles ``x`` (len(rows), K)."""
+        n = self.size
+        axle, state = np.divmod(rows, n)
+        if len(self.parts) == 1:  # the four wheels in one curve: rows (2·axle + side)·N + state
+            curve = self.parts[0][1]
+            outer = 2 * axle * n + state
+            fy = curve.over_rows(np.concatenate([x, x]), np.concatenate([outer, outer + n]))[0]
+            return fy[: rows.size] + fy[rows.size :]
+        out = np.empty(np.shape(x))
+        for i, (_, curve) in enumerate(self.parts):  # one curve per axle: rows side·N + state
+            mine = axle == i
+            if mine.any():
+                at, s = x[mine], state[mine]
+                fy = curve.over_rows(np.concatenate([at, at]), np.concatenate([s, s + n]))[0]
+                out[mine] = fy[: s.size] + fy[s.size :]
+        return out
 
     def axles(self, alpha, many: bool = False):
         """Side force of each axle (2, …), both wheels at the axle's slip angle."""
@@ -288,7 +350,7 @@ def _solve_at(car: Car, m, n, delta, beta, radius):
     st = _loads_and_forces(car, m, n, delta, beta, radius)
     wheels = WheelCurves(car, st["loads"], st["bfc"])
     st["wheels"] = wheels
-    alpha = _rising_slips(wheels.axles, np.stack([st["side_front"], st["side_rear"]]))
+    alpha = _rising_slips(wheels.axle_rows, np.stack([st["side_front"], st["side_rear"]]))
     st["alpha_front"], st["alpha_rear"] = alpha[0], alpha[1]
     return st
 

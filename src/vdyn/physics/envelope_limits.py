@@ -19,13 +19,16 @@ def max_cornering(car: Car, decels_g, radius: float):
 
     A coarse scan of cornering levels, then rounds that rescan each bracket. Every state
     starts from δ = β = 0 (warm starts from the state below were tried: near the limit they
-    stall the iteration on the wrong side of the fold, and were slower).
+    stall the iteration on the wrong side of the fold, and were slower). A state's answer
+    does not depend on the batch it is solved in, so the states at the ends of the last
+    brackets are taken from the rounds that solved them.
     """
     m = np.asarray(decels_g, dtype=float)
     rows = np.arange(m.size)
     top = 1.3 * max(car.front.mu, car.rear.mu, 0.1)
     grid = np.linspace(0.0, top, SCAN + 1)
-    scan = quasi_steady_state(car, m[:, None], grid[None, :], radius)
+    store = _Store()
+    scan = store.solve(car, m[:, None], grid[None, :], radius)
     ok = feasible(scan)
     controllable = ok[:, 0]
     first_bad = np.where(ok.all(axis=1), SCAN + 1, np.argmin(ok, axis=1))
@@ -35,7 +38,7 @@ def max_cornering(car: Car, decels_g, radius: float):
     t = np.linspace(0.0, 1.0, REFINE + 2)[1:-1]
     for _ in range(ROUNDS):
         inner = lo[:, None] + (hi - lo)[:, None] * t[None, :]
-        state = quasi_steady_state(car, m[:, None], inner, radius)
+        state = store.solve(car, m[:, None], inner, radius)
         good = feasible(state)
         j = np.where(good.all(axis=1), REFINE, np.argmin(good, axis=1))
         moved = j > 0
@@ -43,12 +46,49 @@ def max_cornering(car: Car, decels_g, radius: float):
         new_lo = np.where(moved, inner[rows, jj], lo)
         new_hi = np.where(j < REFINE, inner[rows, np.minimum(j, REFINE - 1)], hi)
         lo, hi = new_lo, new_hi
-    both = quasi_steady_state(car, np.concatenate([m, m]), np.concatenate([lo, hi]), radius)  # one solve
+    both = store.take(car, np.concatenate([m, m]), np.concatenate([lo, hi]), radius)
     at = _take(both, slice(0, m.size))
     above = _take(both, slice(m.size, 2 * m.size))
     why = np.where(first_bad > SCAN, "none", failure(above))
     why = np.where(why == "", "spin", why)  # every test passed above the limit but the iteration diverged
     return np.where(controllable, lo, np.nan), why, at, controllable
+
+
+class _Store:
+    """The states a limit search has solved, by (deceleration, cornering level): asked again,
+    a state is taken from the batch that solved it (the answer is the same in any batch)."""
+
+    def __init__(self):
+        self.batches: list[dict] = []
+        self.index: dict[tuple[float, float], tuple[int, int]] = {}
+
+    def solve(self, car: Car, m, n, radius: float):
+        """:func:`quasi_steady_state` of every (m, n), kept for :meth:`take`."""
+        state = quasi_steady_state(car, m, n, radius)
+        b = len(self.batches)
+        flat = {k: (tuple(np.ravel(x) for x in v) if isinstance(v, tuple) else np.ravel(v)) for k, v in state.items()}
+        self.batches.append(flat)
+        for i, key in enumerate(zip(flat["m"].tolist(), flat["n"].tolist(), strict=True)):
+            self.index.setdefault(key, (b, i))
+        return state
+
+    def take(self, car: Car, m, n, radius: float):
+        """The states (m, n) (1-D), solving only those not solved before."""
+        keys = list(zip(np.asarray(m, dtype=float).tolist(), np.asarray(n, dtype=float).tolist(), strict=True))
+        missing = [i for i, key in enumerate(keys) if key not in self.index]
+        if missing:
+            self.solve(car, np.asarray(m)[missing], np.asarray(n)[missing], radius)
+        where = [self.index[key] for key in keys]
+        out = {}
+        for name, first in self.batches[0].items():
+            if isinstance(first, tuple):
+                out[name] = tuple(
+                    np.array([self.batches[b][name][w][i] for b, i in where], dtype=first[w].dtype)
+                    for w in range(len(first))
+                )
+            else:
+                out[name] = np.array([self.batches[b][name][i] for b, i in where], dtype=first.dtype)
+        return out
 
 
 def _take(state, part):
@@ -82,22 +122,27 @@ def envelope_summary(car: Car, radius: float, decels, n_max, why) -> dict[str, f
     n0 = float(n_grid[0]) if grid.size else float("nan")
 
     m10 = switch = None
-    brackets = []  # (name, lo, hi) per crossing
+    brackets = []  # (name, index of the grid's lower end, upper end) per crossing
     if np.isfinite(n0) and n0 > 0:
         values = np.append(np.nan_to_num(n_grid, nan=0.0), 0.0)  # no cornering at m_max
         i = int(np.argmax(values < 0.9 * n0))
         if i > 0:
-            brackets.append(("m10", float(grid[i - 1]), float(grid[i]) if i < grid.size else m_max))
+            brackets.append(("m10", i - 1, float(grid[i]) if i < grid.size else m_max))
     plough = np.nonzero(why_grid == "plough")[0]
     if plough.size and plough[0] > 0 and np.all(why_grid[: plough[0]] == "spin"):
-        brackets.append(("switch", float(grid[plough[0] - 1]), float(grid[plough[0]])))
+        brackets.append(("switch", int(plough[0]) - 1, float(grid[plough[0]])))
     if brackets:  # every crossing refined on its own sub-grid, all in one solve
-        points = [np.linspace(lo, hi, REFINE_POINTS) for _, lo, hi in brackets]
-        n_sub, why_sub = max_cornering(car, np.concatenate(points), radius)[:2]
+        points = [np.linspace(float(grid[i]), hi, REFINE_POINTS) for _, i, hi in brackets]
+        # the ends that are grid points are solved already
+        inside = [pts[1:] if i + 1 >= grid.size else pts[1:-1] for (_, i, _), pts in zip(brackets, points, strict=True)]
+        n_sub, why_sub = max_cornering(car, np.concatenate(inside), radius)[:2]
         k = 0
-        for (name, _, _), pts in zip(brackets, points, strict=True):
-            n_pts, why_pts = np.nan_to_num(n_sub[k : k + pts.size], nan=0.0), why_sub[k : k + pts.size]
-            k += pts.size
+        for (name, i, _), pts, mid in zip(brackets, points, inside, strict=True):
+            ends = min(i + 2, grid.size)
+            n_pts = np.concatenate([n_grid[i : i + 1], n_sub[k : k + mid.size], n_grid[i + 1 : ends]])
+            why_pts = np.concatenate([why_grid[i : i + 1], why_sub[k : k + mid.size], why_grid[i + 1 : ends]])
+            n_pts = np.nan_to_num(n_pts, nan=0.0)
+            k += mid.size
             bad = n_pts < 0.9 * n0 if name == "m10" else why_pts == "plough"
             j = max(int(np.argmax(bad)) if bad.any() else pts.size - 1, 1)
             if name == "m10":  # n is continuous: interpolate the crossing in the last bracket

@@ -227,6 +227,20 @@ class CombinedCurve:
         fy, locked = self._evaluate(q, None)
         return fy, locked
 
+    def over_rows(self, alphas, rows):
+        """(F_y, locked) of some wheel states only: ``rows`` indexes the flattened states,
+        ``alphas`` (len(rows), K) gives each its K slip angles (rad). The same values as
+        :meth:`over` gives those states."""
+        alphas = np.asarray(alphas, dtype=float)
+        if self.pure:
+            shape = np.shape(self.fz)
+            prepared = tuple(
+                None if p is None else np.broadcast_to(p, shape).reshape(-1)[rows][:, None] for p in self.prepared
+            )
+            fy = self.tire.lateral_at(alphas, prepared)
+            return fy, np.zeros(fy.shape, dtype=bool)
+        return self._evaluate_rows(alphas, rows)
+
     @property
     def slopes(self):
         """Node slopes of the shape-preserving cubic through the samples (:func:`monotone_slopes`)."""
@@ -284,26 +298,36 @@ class CombinedCurve:
 
     def _evaluate(self, q, width):
         """(F_y, locked) at angles ``q`` (the states' shape plus a trailing axis)."""
-        keys, table, lo, hi, offset, rows, _ = self._tables()
-        shape = q.shape
+        rows = self._tables()[5]
+        fy, locked = self._evaluate_rows(q.reshape(rows, -1), None)
+        fy, locked = fy.reshape(q.shape), locked.reshape(q.shape)
+        if width == 1:
+            return fy[..., 0], locked[..., 0]
+        return fy, locked
+
+    def _evaluate_rows(self, q, rows):
+        """(F_y, locked) at angles ``q`` (R, K) of the flattened wheel states ``rows`` (all of
+        them, in order, when None)."""
+        keys, table, lo, hi, offset, _, _ = self._tables()
+        lock, sliding = self.alpha_lock.reshape(-1), self.sliding.reshape(-1)
+        if rows is not None:
+            lo, hi, offset, lock, sliding = lo[rows], hi[rows], offset[rows], lock[rows], sliding[rows]
         negative = q < 0
         signed = negative.any()
         mag = np.abs(q) if signed else q
-        x = np.minimum(np.maximum(mag.reshape(rows, -1), lo), hi)
+        x = np.minimum(np.maximum(mag, lo), hi)
         idx = np.searchsorted(keys, (x + offset).ravel(), side="right")
         idx -= 1
         c = table[:, idx]
         t = (x.ravel() - c[0]) * c[1]
         t = np.minimum(np.maximum(t, 0.0), 1.0)
         fy = c[2] + t * (c[3] + t * (c[4] + t * c[5]))
-        fy = fy.reshape(shape)
+        fy = fy.reshape(q.shape)
         if signed:
             fy = np.where(negative, -fy, fy)
-        locked = mag > self.alpha_lock[..., None]
+        locked = mag > lock[:, None]
         if locked.any():
-            fy = np.where(locked, self.sliding[..., None] * np.sin(q), fy)
-        if width == 1:
-            return fy[..., 0], locked[..., 0]
+            fy = np.where(locked, sliding[:, None] * np.sin(q), fy)
         return fy, locked
 
 

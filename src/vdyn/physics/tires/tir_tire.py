@@ -394,6 +394,27 @@ class TirCombinedCurve:
         if self.pure:
             fy = self.tire.lateral_force(q, self.fz[..., None])
             return fy, np.zeros(fy.shape, dtype=bool)
+        return self._evaluate(q, self.fy, self.slopes, self.alpha_lock, self.locked_fy, self.scale)
+
+    def over_rows(self, alphas, rows):
+        """(F_y, locked) of the flattened wheel states ``rows`` at angles ``alphas``
+        (len(rows), K): the values :meth:`over` gives those states."""
+        alphas = np.asarray(alphas, dtype=float)
+        if self.pure:
+            fy = self.tire.lateral_force(alphas, self.fz.reshape(-1)[rows][:, None])
+            return fy, np.zeros(fy.shape, dtype=bool)
+        n = ALPHA_POINTS
+        return self._evaluate(
+            alphas,
+            self.fy.reshape(-1, n)[rows],
+            self.slopes.reshape(-1, n)[rows],
+            self.alpha_lock.reshape(-1)[rows],
+            self.locked_fy.reshape(-1, n)[rows],
+            self.scale.reshape(-1)[rows],
+        )
+
+    def _evaluate(self, q, fy_nodes, slopes, alpha_lock, locked_fy, scale):
+        """(F_y, locked) at angles ``q`` of wheel states with these node tables."""
         mag = np.abs(q)
         tire = self.tire
         tire._clip("ALP", mag, -np.inf, tire.alpha_end)  # beyond the range: the curve is held there
@@ -402,15 +423,15 @@ class TirCombinedCurve:
         pos = np.minimum(mag, tire.alpha_end) / step
         i = np.minimum(pos.astype(int), ALPHA_POINTS - 2)
         t = pos - i
-        f0, f1 = np.take_along_axis(self.fy, i, -1), np.take_along_axis(self.fy, i + 1, -1)
-        m0, m1 = np.take_along_axis(self.slopes, i, -1) * step, np.take_along_axis(self.slopes, i + 1, -1) * step
+        f0, f1 = np.take_along_axis(fy_nodes, i, -1), np.take_along_axis(fy_nodes, i + 1, -1)
+        m0, m1 = np.take_along_axis(slopes, i, -1) * step, np.take_along_axis(slopes, i + 1, -1) * step
         t2, t3 = t * t, t * t * t
         fy = ((2 * t3 - 3 * t2 + 1) * f0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * f1 + (t3 - t2) * m1) * np.sign(
             q
         )
-        locked = mag > self.alpha_lock[..., None]
+        locked = mag > alpha_lock[..., None]
         if np.any(locked):
-            slide = self.locked_fy * self.scale[..., None]
+            slide = locked_fy * scale[..., None]
             sliding = (np.take_along_axis(slide, i, -1) * (1 - t) + np.take_along_axis(slide, i + 1, -1) * t) * np.sign(
                 q
             )
