@@ -68,7 +68,7 @@ class _Store:
         b = len(self.batches)
         flat = {k: (tuple(np.ravel(x) for x in v) if isinstance(v, tuple) else np.ravel(v)) for k, v in state.items()}
         self.batches.append(flat)
-        for i, key in enumerate(zip(flat["m"].tolist(), flat["n"].tolist(), strict=True)):
+        for i, key in enumerate(zip(np.ravel(state["m"]).tolist(), np.ravel(state["n"]).tolist(), strict=True)):
             self.index.setdefault(key, (b, i))
         return state
 
@@ -79,7 +79,7 @@ class _Store:
         if missing:
             self.solve(car, np.asarray(m)[missing], np.asarray(n)[missing], radius)
         where = [self.index[key] for key in keys]
-        out = {}
+        out: dict = {}
         for name, first in self.batches[0].items():
             if isinstance(first, tuple):
                 out[name] = tuple(
