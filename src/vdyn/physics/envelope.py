@@ -122,7 +122,7 @@ def rising_slip(tire: Tire, required, loads, bfcs, iterations: int = 8, curves=N
     return _rising_slips(force, req, iterations)
 
 
-GRID_CHUNKS = (slice(0, 9), slice(9, 17), slice(17, None))  # the grid is scanned in pieces: most roots are low
+GRID_CHUNKS = (slice(0, 6), slice(6, 10), slice(10, 17), slice(17, None))  # pieces of the grid scan
 
 
 def _rising_slips(force, req, iterations: int = 8):

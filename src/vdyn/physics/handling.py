@@ -3,7 +3,7 @@
 psi_F(alpha) = front axle side force / static front axle load (eq. 3), likewise psi_R; in a
 steady turn psi_F = psi_R = a_y/g (eq. 4). Solvers work on whole grids of slip angle and
 lateral-acceleration level at once (numpy broadcasting), then refine by vectorised
-bisection — no per-point scipy calls.
+bracketing steps (Illinois, golden section) — no per-point scipy calls.
 """
 
 from __future__ import annotations
@@ -18,14 +18,19 @@ from vdyn import G0
 PsiFunction = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 ALPHA_MAX = np.radians(30.0)  # the small-angle theory ends well before this
-ALPHA_GRID = np.linspace(0.0, ALPHA_MAX, 601)  # 0.05 deg steps: brackets only, bisection refines
+ALPHA_GRID = np.linspace(0.0, ALPHA_MAX, 601)  # 0.05 deg steps: brackets only, Illinois refines
 
 
-def rising_branch_slip(psi: PsiFunction, levels, *, grid=ALPHA_GRID, iterations: int = 32):
+def rising_branch_slip(psi: PsiFunction, levels, *, grid=ALPHA_GRID, iterations: int = 64, tol: float = 1e-13):
     """Slip angle where psi(alpha, y) first reaches y, searching up from alpha = 0.
 
-    The first crossing on the grid brackets the root; bisection then refines every level at
-    once. Returns NaN for levels the curve never reaches (beyond the axle's limit).
+    The first crossing on the grid brackets the root; the Illinois method (modified regula
+    falsi, superlinear) then refines every level at once, each level until its ψ is within
+    ``tol`` of y — a few steps where bisection needed 32. The bracket is kept, and a step
+    that has not halved it over two steps is followed by a bisection, so that a curve with
+    a kink or a jump inside the bracket (saturation, a wheel locking) still converges at
+    least as bisection does, to the crossing. Returns NaN for levels the curve never
+    reaches (beyond the axle's limit).
     """
     y = np.atleast_1d(np.asarray(levels, dtype=float))
     values = psi(grid[None, :], y[:, None])
@@ -33,14 +38,40 @@ def rising_branch_slip(psi: PsiFunction, levels, *, grid=ALPHA_GRID, iterations:
     reached[:, 0] |= y <= 0
     ok = reached.any(axis=1)
     j = np.argmax(reached, axis=1)
-    lo = grid[np.maximum(j - 1, 0)]
-    hi = grid[j]
+    rows = np.arange(y.size)
+    lo, hi = grid[np.maximum(j - 1, 0)], grid[j]
+    f_lo = values[rows, np.maximum(j - 1, 0)] - y
+    f_hi = values[rows, j] - y
+    side = np.zeros(y.size)
+    running = ok & (j > 0)
+    done = np.zeros(y.size, dtype=bool)
+    alpha = 0.5 * (lo + hi)
+    widths = [hi - lo, hi - lo]  # the bracket two steps ago and one step ago
+    halve = np.zeros(y.size, dtype=bool)
     for _ in range(iterations):
-        mid = 0.5 * (lo + hi)
-        up = psi(mid, y) >= y
-        hi = np.where(up, mid, hi)
-        lo = np.where(up, lo, mid)
-    alpha = np.where(j == 0, 0.0, 0.5 * (lo + hi))
+        if not running.any():
+            break
+        with np.errstate(divide="ignore", invalid="ignore"):
+            x = np.where(f_hi != f_lo, hi - f_hi * (hi - lo) / (f_hi - f_lo), 0.5 * (lo + hi))
+        x = np.where(halve, 0.5 * (lo + hi), np.minimum(np.fmax(x, lo), hi))
+        fx = psi(x, y) - y
+        up = fx >= 0
+        # Illinois: halve the stale end's value when the same end is kept twice
+        keep_lo, keep_hi = up & running, ~up & running
+        f_lo = np.where(keep_lo & (side == 1), 0.5 * f_lo, f_lo)
+        f_hi = np.where(keep_hi & (side == -1), 0.5 * f_hi, f_hi)
+        lo, f_lo = np.where(keep_hi, x, lo), np.where(keep_hi, fx, f_lo)
+        hi, f_hi = np.where(keep_lo, x, hi), np.where(keep_lo, fx, f_hi)
+        side = np.where(running, np.where(up, 1, -1), side)
+        solved = running & (np.abs(fx) <= tol)
+        alpha = np.where(solved, x, alpha)
+        done |= solved
+        running &= ~solved
+        width = hi - lo
+        halve = width > 0.5 * widths[0]
+        widths = [widths[1], width]
+    alpha = np.where(done, alpha, 0.5 * (lo + hi))  # unsolved (a jump): the bracket's middle
+    alpha = np.where(j == 0, 0.0, alpha)
     return np.where(ok, alpha, np.nan)
 
 

@@ -423,8 +423,16 @@ class TirCombinedCurve:
         pos = np.minimum(mag, tire.alpha_end) / step
         i = np.minimum(pos.astype(int), ALPHA_POINTS - 2)
         t = pos - i
-        f0, f1 = np.take_along_axis(fy_nodes, i, -1), np.take_along_axis(fy_nodes, i + 1, -1)
-        m0, m1 = np.take_along_axis(slopes, i, -1) * step, np.take_along_axis(slopes, i + 1, -1) * step
+        # the nodes of each angle's interval, gathered from the flattened tables
+        n = ALPHA_POINTS
+        lead = np.broadcast_shapes(fy_nodes.shape[:-1], i.shape[:-1])
+        flat = (np.arange(int(np.prod(lead, dtype=int))).reshape(lead + (1,)) * n + i).ravel()
+        nodes, node_slopes = (
+            np.broadcast_to(fy_nodes, lead + (n,)).reshape(-1),
+            np.broadcast_to(slopes, lead + (n,)).reshape(-1),
+        )
+        f0, f1 = nodes[flat].reshape(i.shape), nodes[flat + 1].reshape(i.shape)
+        m0, m1 = node_slopes[flat].reshape(i.shape) * step, node_slopes[flat + 1].reshape(i.shape) * step
         t2, t3 = t * t, t * t * t
         fy = ((2 * t3 - 3 * t2 + 1) * f0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * f1 + (t3 - t2) * m1) * np.sign(
             q
