@@ -84,7 +84,7 @@ def longitudinal_slip(kappa):
         return np.where(kappa < 0, np.maximum(kappa, -1.0), kappa / (1.0 + np.maximum(kappa, 0.0)))
 
 
-def branch_slip(target, rising: bool, c1, c2, c3, iterations: int = 8):
+def branch_slip(target, rising: bool, c1, c2, c3, iterations: int = 6):
     """The slip s where μ(s) = ``target`` on the rising (s ≤ s*) or the falling (s* ≤ s ≤ 1)
     branch of the law, in closed form up to a Lambert-W root (derived here).
 
