@@ -9,7 +9,7 @@ from vdyn.calculators.cornering import CorneringSetup, tir_notes
 from vdyn.calculators.needs import Needs
 from vdyn.physics import envelope as phys
 from vdyn.physics.aero import air_drag_factor, drive_front_share
-from vdyn.physics.envelope_limits import envelope_summary, max_cornering, steer_states
+from vdyn.physics.envelope_limits import envelope_limits, steer_states
 from vdyn.result import Column, Result
 from vdyn.spec.loader import LoadedSpec
 from vdyn.units import in_g
@@ -132,7 +132,7 @@ def combined_braking_envelope(
     car, notes = build_car(loaded, mu)
     user_decels = decels is not None
     m = in_g(np.asarray(decels, dtype=float)) if user_decels else np.asarray(DEFAULT_DECELS_G)
-    n_max, why, state, ok = max_cornering(car, m, radius)
+    n_max, why, state, ok, values = envelope_limits(car, m, radius)
     if not user_decels and not ok.all():
         stop = int(np.argmin(ok))
         m, n_max, why, ok = m[:stop], n_max[:stop], why[:stop], ok[:stop]
@@ -143,7 +143,7 @@ def combined_braking_envelope(
     if not np.all(state["converged"] | ~ok):
         notes.append("the δ, β iteration did not converge at some limits")
 
-    summary = summarise(car, radius, m, n_max, why)
+    summary = summarise(values, radius)
     notes.extend(tir_notes(front=car.front, rear=car.rear))  # ---- tir ----
     if table == "steer":
         rows = steer_rows(car, m, n_max, radius)
@@ -174,9 +174,9 @@ def combined_braking_envelope(
     return result
 
 
-def summarise(car: phys.Car, radius: float, decels, n_max, why):
-    """The summary as result columns (physics: :func:`envelope_summary`)."""
-    values = envelope_summary(car, radius, decels, n_max, why)
+def summarise(values, radius: float):
+    """The summary as result columns (physics: :func:`vdyn.physics.envelope_limits.envelope_summary`,
+    here solved with the rows by :func:`vdyn.physics.envelope_limits.envelope_limits`)."""
     return [
         (Column("max_lateral_acceleration", "acceleration"), values["max_lateral_acceleration"]),
         (Column("max_deceleration", "acceleration"), values["max_deceleration"]),

@@ -23,12 +23,18 @@ def max_cornering(car: Car, decels_g, radius: float):
     does not depend on the batch it is solved in, so the states at the ends of the last
     brackets are taken from the rounds that solved them.
     """
-    m = np.asarray(decels_g, dtype=float)
+    return _solve_together(car, radius, [_cornering_search(np.asarray(decels_g, dtype=float))])[0]
+
+
+def _cornering_search(m):
+    """:func:`max_cornering` as a search that yields the (m, n) batches it needs solved and
+    is sent their states (see :func:`_solve_together`); returns (n, why, state, controllable)."""
     rows = np.arange(m.size)
+    car: Car = yield None  # the car, sent first
     top = 1.3 * max(car.front.mu, car.rear.mu, 0.1)
     grid = np.linspace(0.0, top, SCAN + 1)
     store = _Store()
-    scan = store.solve(car, m[:, None], grid[None, :], radius)
+    scan = store.add((yield (m[:, None], grid[None, :])))
     ok = feasible(scan)
     controllable = ok[:, 0]
     first_bad = np.where(ok.all(axis=1), SCAN + 1, np.argmin(ok, axis=1))
@@ -38,20 +44,104 @@ def max_cornering(car: Car, decels_g, radius: float):
     t = np.linspace(0.0, 1.0, REFINE + 2)[1:-1]
     for _ in range(ROUNDS):
         inner = lo[:, None] + (hi - lo)[:, None] * t[None, :]
-        state = store.solve(car, m[:, None], inner, radius)
-        good = feasible(state)
+        good = feasible(store.add((yield (m[:, None], inner))))
         j = np.where(good.all(axis=1), REFINE, np.argmin(good, axis=1))
         moved = j > 0
         jj = np.maximum(j - 1, 0)
         new_lo = np.where(moved, inner[rows, jj], lo)
         new_hi = np.where(j < REFINE, inner[rows, np.minimum(j, REFINE - 1)], hi)
         lo, hi = new_lo, new_hi
-    both = store.take(car, np.concatenate([m, m]), np.concatenate([lo, hi]), radius)
+    ends_m, ends_n = np.concatenate([m, m]), np.concatenate([lo, hi])
+    missing = store.missing(ends_m, ends_n)
+    if missing.size:
+        store.add((yield (ends_m[missing], ends_n[missing])))
+    both = store.take(ends_m, ends_n)
     at = _take(both, slice(0, m.size))
     above = _take(both, slice(m.size, 2 * m.size))
     why = np.where(first_bad > SCAN, "none", failure(above))
     why = np.where(why == "", "spin", why)  # every test passed above the limit but the iteration diverged
     return np.where(controllable, lo, np.nan), why, at, controllable
+
+
+def _failure_search(lo: float, hi: float, bracket: list, steps: int = 60, rounds: int = 3, refine: int = 10):
+    """:func:`vdyn.physics.solve.first_failure` of control at a vanishing cornering level
+    (n = 0), as a search like :func:`_cornering_search`: the largest controllable
+    deceleration in [lo, hi], or None. ``bracket`` gets the upper end of the first bracket
+    (a bound on the answer) as soon as the coarse scan has found it."""
+    yield None  # the car, sent first (not needed here)
+    grid = np.linspace(lo, hi, steps + 1)
+    bad = np.nonzero(~feasible((yield (grid, np.zeros(grid.size)))))[0]
+    if bad.size == 0:
+        bracket.append(hi)
+        return None
+    k = int(bad[0])
+    bracket.append(float(grid[k]))
+    if k == 0:
+        return float(grid[0])
+    a, b = grid[k - 1], grid[k]
+    for _ in range(rounds):
+        inner = np.linspace(a, b, refine + 2)[1:-1]
+        fails = np.nonzero(~feasible((yield (inner, np.zeros(inner.size)))))[0]
+        if fails.size == 0:
+            a = inner[-1]
+        else:
+            j = int(fails[0])
+            a, b = (inner[j - 1] if j > 0 else a), inner[j]
+    return float(a)  # the last level that still passes
+
+
+def _solve_together(car: Car, radius: float, searches, start=None):
+    """Run searches (generators of :func:`_cornering_search`'s kind) in step: each round, the
+    batches all of them ask for are solved in one :func:`quasi_steady_state` call (a state's
+    answer does not depend on the batch, so this changes no result, only the number of
+    solver passes). ``start(results)``, called after every round with the results so far,
+    may return new searches to add. Returns the searches' results, in order."""
+    searches = list(searches)
+    results: list = [None] * len(searches)
+    requests: dict[int, tuple] = {}
+
+    def begin(i):
+        next(searches[i])
+        advance(i, car)
+
+    def advance(i, value):
+        try:
+            requests[i] = searches[i].send(value)
+        except StopIteration as done:
+            requests.pop(i, None)
+            results[i] = done.value
+
+    for i in range(len(searches)):
+        begin(i)
+    while requests or start is not None:
+        if start is not None:
+            for search in start(results) or []:
+                searches.append(search)
+                results.append(None)
+                begin(len(searches) - 1)
+            if not requests:
+                break
+        parts = [
+            (i, np.broadcast_arrays(np.asarray(a, dtype=float), np.asarray(b, dtype=float)))
+            for i, (a, b) in requests.items()
+        ]
+        ms = np.concatenate([a.ravel() for _, (a, _) in parts])
+        ns = np.concatenate([b.ravel() for _, (_, b) in parts])
+        state = quasi_steady_state(car, ms, ns, radius)
+        offset = 0
+        for i, (a, _) in parts:
+            part = slice(offset, offset + a.size)
+            offset += a.size
+            advance(
+                i,
+                {
+                    k: (
+                        tuple(x[part].reshape(a.shape) for x in v) if isinstance(v, tuple) else v[part].reshape(a.shape)
+                    )
+                    for k, v in state.items()
+                },
+            )
+    return results
 
 
 class _Store:
@@ -62,9 +152,8 @@ class _Store:
         self.batches: list[dict] = []
         self.index: dict[tuple[float, float], tuple[int, int]] = {}
 
-    def solve(self, car: Car, m, n, radius: float):
-        """:func:`quasi_steady_state` of every (m, n), kept for :meth:`take`."""
-        state = quasi_steady_state(car, m, n, radius)
+    def add(self, state):
+        """Keep a solved batch of states for :meth:`take`; returns it."""
         b = len(self.batches)
         flat = {k: (tuple(np.ravel(x) for x in v) if isinstance(v, tuple) else np.ravel(v)) for k, v in state.items()}
         self.batches.append(flat)
@@ -72,12 +161,14 @@ class _Store:
             self.index.setdefault(key, (b, i))
         return state
 
-    def take(self, car: Car, m, n, radius: float):
-        """The states (m, n) (1-D), solving only those not solved before."""
-        keys = list(zip(np.asarray(m, dtype=float).tolist(), np.asarray(n, dtype=float).tolist(), strict=True))
-        missing = [i for i, key in enumerate(keys) if key not in self.index]
-        if missing:
-            self.solve(car, np.asarray(m)[missing], np.asarray(n)[missing], radius)
+    def missing(self, m, n):
+        """Indices of the states (m, n) (1-D) not solved yet."""
+        keys = zip(np.asarray(m, dtype=float).tolist(), np.asarray(n, dtype=float).tolist(), strict=True)
+        return np.array([i for i, key in enumerate(keys) if key not in self.index], dtype=int)
+
+    def take(self, m, n):
+        """The states (m, n) (1-D), all solved before."""
+        keys = zip(np.asarray(m, dtype=float).tolist(), np.asarray(n, dtype=float).tolist(), strict=True)
         where = [self.index[key] for key in keys]
         out: dict = {}
         for name, first in self.batches[0].items():
@@ -101,6 +192,32 @@ REFINE_POINTS = 14  # sub-grid refinement of each summary crossing: 0.01 g / 13 
 # then linear interpolation for the continuous envelope
 
 
+def envelope_limits(car: Car, decels_g, radius: float):
+    """:func:`max_cornering` of the decelerations ``decels_g`` (in g) and the
+    :func:`envelope_summary` of the car, solved together: the searches that do not need each
+    other's results (the rows, the largest controllable deceleration, the summary's 0.01 g
+    grid beyond the rows) run in step, their states solved in shared batches. The same
+    answers as the two functions called one after the other. Returns (n, why, state,
+    controllable, summary)."""
+    m = np.asarray(decels_g, dtype=float)
+    top = 1.5 * max(car.front.mu, car.rear.mu)
+    bracket: list[float] = []
+    started: list[bool] = []
+
+    def start(results):  # the grid beyond the rows, up to the first bracket's bound on m_max
+        if started or not bracket:
+            return None
+        started.append(True)
+        rest = _grid_beyond(_summary_grid(bracket[0]), m)
+        return [_cornering_search(rest)] if rest.size else None
+
+    out = _solve_together(car, radius, [_cornering_search(m), _failure_search(0.0, top, bracket)], start)
+    n_max, why, state, ok = out[0]
+    m_max = top if out[1] is None else out[1]
+    rest = out[2][:2] if len(out) > 2 else None
+    return n_max, why, state, ok, _summary(car, radius, m_max, m, n_max, why, rest)
+
+
 def envelope_summary(car: Car, radius: float, decels, n_max, why) -> dict[str, float | None]:
     """The envelope's summary metrics (SI: m/s², or a share), each solved on its own (never
     read off the rows, so the same car gives the same summary whatever ``--decels`` asks
@@ -109,16 +226,48 @@ def envelope_summary(car: Car, radius: float, decels, n_max, why) -> dict[str, f
     largest deceleration that is, and where the limit changes from spin to plough. Each
     crossing is bracketed on a fixed 0.01 g grid (the rows are reused where they are its
     first points) and refined on sub-grids, all crossings in one solve."""
-
-    def controllable(ms):  # control at some cornering level: it holds as the cornering level goes to 0
-        return feasible(quasi_steady_state(car, np.asarray(ms), np.zeros(np.shape(ms)), radius))
-
     top = 1.5 * max(car.front.mu, car.rear.mu)
-    m_max = first_failure(controllable, 0.0, top, steps=60, rounds=3, refine=10)
-    if m_max is None:
-        m_max = top
-    grid = np.arange(0.0, m_max + 1e-12, SUMMARY_STEP)
-    n_grid, why_grid = _on_grid(car, radius, grid, np.asarray(decels, dtype=float), n_max, why)
+    m_max = first_failure(
+        lambda ms: feasible(quasi_steady_state(car, np.asarray(ms), np.zeros(np.shape(ms)), radius)),
+        0.0,
+        top,
+        steps=60,
+        rounds=3,
+        refine=10,
+    )
+    return _summary(car, radius, top if m_max is None else m_max, np.asarray(decels, dtype=float), n_max, why, None)
+
+
+def _summary_grid(m_max: float):
+    """The summary's deceleration grid (in g): 0, 0.01, … up to ``m_max``."""
+    return np.arange(0.0, m_max + 1e-12, SUMMARY_STEP)
+
+
+def _rows_on_grid(grid, decels) -> int:
+    """How many of the grid's first points the rows ``decels`` are."""
+    same = min(grid.size, decels.size)
+    match = np.isclose(decels[:same], grid[:same], rtol=0.0, atol=1e-12)
+    return same if match.all() else int(np.argmin(match))
+
+
+def _grid_beyond(grid, decels):
+    """The points of the summary grid that the rows are not."""
+    return grid[_rows_on_grid(grid, decels) :]
+
+
+def _summary(car: Car, radius: float, m_max: float, decels, n_max, why, rest):
+    """:func:`envelope_summary` from the largest controllable deceleration ``m_max`` (in g)
+    and the rows; ``rest``: (n, why) already solved on a grid beyond the rows that starts
+    where they end (speculatively longer than needed), or None."""
+    grid = _summary_grid(m_max)
+    k = _rows_on_grid(grid, decels)
+    n_grid, why_grid = np.asarray(n_max[:k], dtype=float), np.asarray(why[:k])
+    if k < grid.size:
+        if rest is None:
+            rest = max_cornering(car, grid[k:], radius)[:2]
+        need = grid.size - k
+        n_grid = np.concatenate([n_grid, np.asarray(rest[0][:need], dtype=float)])
+        why_grid = np.concatenate([why_grid, np.asarray(rest[1][:need])])
     n0 = float(n_grid[0]) if grid.size else float("nan")
 
     m10 = switch = None
@@ -157,20 +306,6 @@ def envelope_summary(car: Car, radius: float, decels, n_max, why) -> dict[str, f
         "max_deceleration_share_at_10pct_lateral_loss": share,
         "spin_to_plough_deceleration": None if switch is None else switch * G0,
     }
-
-
-def _on_grid(car: Car, radius: float, grid, decels, n_max, why):
-    """(n, failure) of :func:`max_cornering` on the summary's deceleration ``grid``: the rows
-    already solved (``decels`` with their ``n_max``, ``why``) where they are the grid's first
-    points, the rest of the grid solved here."""
-    same = min(grid.size, decels.size)
-    match = np.isclose(decels[:same], grid[:same], rtol=0.0, atol=1e-12)
-    k = same if match.all() else int(np.argmin(match))
-    n_grid, why_grid = np.asarray(n_max[:k], dtype=float), np.asarray(why[:k])
-    if k < grid.size:
-        n_rest, why_rest = max_cornering(car, grid[k:], radius)[:2]
-        n_grid, why_grid = np.concatenate([n_grid, n_rest]), np.concatenate([why_grid, why_rest])
-    return n_grid, why_grid
 
 
 def steer_states(car: Car, m, n_max, radius: float, step: float = 0.02):
