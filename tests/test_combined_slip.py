@@ -117,3 +117,48 @@ def test_small_drive_and_brake_demands_change_the_curve_continuously():
     tiny, _ = combined_lateral(tyre, alphas, 4000.0, 1e-6)
     drive, _ = combined_lateral(tyre, alphas, 4000.0, -1e-6)
     assert np.allclose(tiny, pure, rtol=1e-3, atol=1e-3) and np.allclose(drive, tiny)
+
+
+@pytest.mark.parametrize("tyre", TYRES, ids=IDS)
+def test_over_rows_gives_the_values_of_over_for_the_rows_asked(tyre):
+    fz = np.array([[2500.0, 4000.0, 5200.0], [3100.0, 0.0, 4600.0]])
+    demand = np.array([[0.0, 0.3, 0.7], [0.5, 0.0, 0.95]]) * 0.8 * fz
+    alphas = np.radians(np.array([-2.0, 0.0, 1.0, 3.5, 7.0, 15.0]))
+    for sampled in (False, True):
+        for d in (demand, np.zeros_like(fz)):  # braked wheels, and the pure curve unless sampled
+            curve = CombinedCurve(tyre, fz, d, sampled=sampled)
+            fy, locked = curve.over(alphas)
+            rows = np.array([4, 0, 5, 2])
+            picked = np.broadcast_to(alphas, (rows.size, alphas.size))
+            fy_rows, locked_rows = curve.over_rows(picked, rows)
+            assert np.array_equal(fy_rows, fy.reshape(-1, alphas.size)[rows])
+            assert np.array_equal(locked_rows, locked.reshape(-1, alphas.size)[rows])
+
+
+@pytest.mark.parametrize("tyre", TYRES, ids=IDS)
+def test_the_sampled_curve_of_a_free_wheel_follows_the_pure_curve(tyre):
+    # ``sampled`` (the envelope's choice: a state's forces never depend on its batch) keeps the
+    # pure curve's values at the samples and interpolates between them
+    fz = np.array([2500.0, 4000.0, 5200.0])
+    alphas = np.radians(np.linspace(0.0, 6.0, 25))
+    pure = CombinedCurve(tyre, fz, np.zeros(3)).over(alphas)[0]
+    sampled = CombinedCurve(tyre, fz, np.zeros(3), sampled=True).over(alphas)[0]
+    assert np.max(np.abs(sampled - pure)) <= 0.01 * np.max(np.abs(pure))
+
+
+def test_rising_slip_is_the_first_angle_that_gives_the_force():
+    from vdyn.physics.envelope import rising_slip
+
+    tyre = TYRES[0]
+    loads = (np.array([3000.0, 4200.0, 5000.0]), np.array([2000.0, 2600.0, 1500.0]))
+    bfcs = (np.array([0.0, 0.2, 0.4]), np.array([0.1, 0.0, 0.3]))
+    curves = axle_curves(tyre, loads, bfcs)
+    required = np.array([1500.0, 4000.0, 20000.0])  # the last is out of reach
+    alpha = rising_slip(tyre, required, loads, bfcs)
+    assert np.isnan(alpha[2])
+    got = sum(c.at(np.nan_to_num(alpha))[0] for c in curves)
+    assert got[:2] == pytest.approx(required[:2], rel=1e-7)
+    # and no smaller angle reaches it (the first crossing from 0)
+    fine = np.linspace(0.0, 1.0, 2001)[None, :] * np.nan_to_num(alpha)[:, None]
+    below = sum(c.over(fine[:, :-5])[0] for c in curves)
+    assert np.all(below[:2] < required[:2, None])

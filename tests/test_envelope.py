@@ -220,3 +220,32 @@ def test_wheel_loads_sum_to_the_weight(m, ay):
     # braking moves load forward, cornering moves it outward
     assert float(loads[0] + loads[1]) >= car.front_static - 1e-9
     assert float(loads[0]) >= float(loads[1]) and float(loads[2]) >= float(loads[3])
+
+
+def test_a_state_does_not_depend_on_the_batch_it_is_solved_in():
+    # m = 0 alone used to take the pure curve for the unbraked front wheels (0.275631 g)
+    # and the sampled one among braked states (0.275353 g)
+    car, _ = build_car(load_spec(SALOON), None)
+    m = np.array([0.0, 0.0, 0.1, 0.2, 0.25])
+    n = np.array([0.1, 0.27, 0.2, 0.15, 0.05])
+    together = phys.quasi_steady_state(car, m, n, 45.8)
+    for i in range(m.size):
+        alone = phys.quasi_steady_state(car, m[i : i + 1], n[i : i + 1], 45.8)
+        for key in ("delta", "beta", "alpha_front", "alpha_rear", "slope_front", "slope_rear", "stable", "converged"):
+            assert alone[key][0] == together[key][i], (key, i)
+    alone = combined_braking_envelope(load_spec(SALOON), decels=[0.0]).rows[0]
+    within = combined_braking_envelope(load_spec(SALOON), decels=[0.0, 0.1 * G0, 0.2 * G0]).rows[0]
+    assert alone == within
+
+
+def test_envelope_limits_solves_rows_and_summary_as_the_separate_searches():
+    from vdyn.physics.envelope_limits import envelope_limits, envelope_summary, max_cornering
+
+    car, _ = build_car(load_spec(SALOON), None)
+    decels = np.array([0.0, 0.05, 0.13])
+    n_max, why, state, ok, summary = envelope_limits(car, decels, 45.8)
+    n_sep, why_sep, state_sep, ok_sep = max_cornering(car, decels, 45.8)
+    assert np.array_equal(n_max, n_sep) and np.array_equal(why, why_sep) and np.array_equal(ok, ok_sep)
+    assert np.array_equal(state["delta"], state_sep["delta"])
+    assert summary == envelope_summary(car, 45.8, decels, n_sep, why_sep)
+    assert summary["max_lateral_acceleration"] / G0 == pytest.approx(0.275353, abs=5e-7)

@@ -223,3 +223,36 @@ def test_drive_force_without_a_cg_height_runs_without_longitudinal_transfer():
     assert any("longitudinal load transfer is left out" in n for n in result.notes)
     classic = handling_diagram(spec, drive=False).summary_si()["max_lateral_acceleration_g"]
     assert s["max_lateral_acceleration_g"] <= classic + 1e-9  # rear drive only costs rear side force
+
+
+def test_rising_branch_slip_finds_the_first_crossing_on_smooth_and_kinked_curves():
+    from vdyn.physics.handling import rising_branch_slip
+
+    def bisected(psi, y, lo=0.0, hi=np.radians(30.0)):
+        # the reference: a dense scan for the first crossing, then 60 bisections
+        grid = np.linspace(lo, hi, 30001)
+        j = np.argmax(psi(grid[None, :], y[:, None]) >= y[:, None], axis=1)
+        a, b = grid[np.maximum(j - 1, 0)], grid[j]
+        for _ in range(60):
+            mid = 0.5 * (a + b)
+            up = psi(mid, y) >= y
+            a, b = np.where(up, a, mid), np.where(up, mid, b)
+        return 0.5 * (a + b)
+
+    def smooth(alpha, y):  # a magic-formula-like axle curve that softens with the level
+        return (0.9 - 0.1 * y) * np.sin(1.4 * np.arctan(9.0 * alpha * (1 - 0.2 * y)))
+
+    def kinked(alpha, y):  # linear up to saturation: the kink the course car's tyres have
+        return np.minimum(14.0 * alpha, 0.9) + 0.0 * y
+
+    def rising_then_falling(alpha, y):  # a peak, then a fall: only the rising root counts
+        return 0.8 * np.sin(2.0 * np.arctan(6.0 * alpha)) + 0.0 * y
+
+    levels = np.array([0.0, 0.05, 0.3, 0.6, 0.79, 0.8, 0.9 * (1 - 1e-9)])
+    for psi in (smooth, kinked, rising_then_falling):
+        got = rising_branch_slip(psi, levels)
+        reach = psi(np.linspace(0.0, np.radians(30.0), 601)[None, :], levels[:, None]).max(axis=1) >= levels
+        assert np.array_equal(np.isfinite(got), reach), psi.__name__
+        ref = bisected(psi, levels[reach])
+        assert got[reach] == pytest.approx(ref, abs=1e-11), psi.__name__
+        assert np.all(np.abs(psi(got[reach], levels[reach]) - levels[reach]) <= 1e-12), psi.__name__

@@ -363,3 +363,18 @@ def test_broken_files_are_exit_2_naming_file_line_and_key(tmp_path, broken, expe
 def test_read_tir_parses_once_per_file_version(tmp_path):
     path = _spec(tmp_path, 'tir = "tyres/t.tir"\n')
     assert read_tir(path, "tyres/t.tir") is read_tir(path, "tyres/t.tir")
+
+
+def test_combined_curve_over_rows_gives_the_values_of_over():
+    tire = make_tire("tir", tir=FILE)
+    fz = np.array([[2500.0, 4000.0], [5200.0, 3100.0]])
+    alphas = np.radians(np.array([-3.0, 0.0, 1.5, 4.0, 9.0]))
+    rows = np.array([3, 0, 2])
+    picked = np.broadcast_to(alphas, (rows.size, alphas.size))
+    for demand in (np.array([[0.0, 0.3], [0.6, 0.9]]) * fz, np.zeros_like(fz)):
+        for sampled in (False, True):
+            curve = CombinedCurve(tire, fz, demand, sampled=sampled)
+            fy, locked = curve.over(alphas)
+            fy_rows, locked_rows = curve.over_rows(picked, rows)
+            assert np.array_equal(fy_rows, fy.reshape(-1, alphas.size)[rows])
+            assert np.array_equal(locked_rows, locked.reshape(-1, alphas.size)[rows])
