@@ -249,3 +249,19 @@ def test_envelope_limits_solves_rows_and_summary_as_the_separate_searches():
     assert np.array_equal(state["delta"], state_sep["delta"])
     assert summary == envelope_summary(car, 45.8, decels, n_sep, why_sep)
     assert summary["max_lateral_acceleration"] / G0 == pytest.approx(0.275353, abs=5e-7)
+
+
+def test_a_bracket_hint_gives_the_slip_angles_of_the_full_scan():
+    # the hint (the last pass's slip angles) spares the grid scan only where the force is
+    # monotone up to the hinted cell: the answers are those of the scan, to the last bit
+    car, _ = build_car(load_spec(SALOON), None)
+    rng = np.random.default_rng(7)
+    m, n = rng.uniform(0.0, 0.3, 200), rng.uniform(0.0, 0.32, 200)
+    delta, beta = rng.uniform(0.0, 0.09, 200), rng.uniform(-0.07, 0.03, 200)
+    scanned = phys._solve_at(car, m, n, delta, beta, 45.8)
+    exact = np.stack([scanned["alpha_front"], scanned["alpha_rear"]])
+    for hint in (exact, exact + rng.normal(0.0, 0.02, exact.shape), np.full(exact.shape, np.nan)):
+        hinted = phys._solve_at(car, m, n, delta, beta, 45.8, hint=hint)
+        got = np.stack([hinted["alpha_front"], hinted["alpha_rear"]])
+        assert np.array_equal(got, exact, equal_nan=True)
+    assert np.isnan(exact).any() and np.isfinite(exact).any()  # both kinds of state are tried

@@ -125,14 +125,19 @@ def rising_slip(tire: Tire, required, loads, bfcs, iterations: int = 8, curves=N
 GRID_CHUNKS = (slice(0, 6), slice(6, 10), slice(10, 17), slice(17, None))  # pieces of the grid scan
 
 
-def _rising_slips(force, req, iterations: int = 8):
+def _rising_slips(force, req, iterations: int = 8, hint=None, rising_end=None):
     """:func:`rising_slip` for states of any shape at once (one per axle and state when the
     leading axis is the axle): every state refines on its own and stops once solved, so its
     answer does not depend on the states solved beside it. ``force(x, rows)`` gives the side
     forces of the flattened states ``rows`` at angles ``x`` (len(rows), K).
 
     The grid is scanned a piece at a time, each piece only for the states that have not
-    reached their force below it (the first crossing is the same as on the whole grid)."""
+    reached their force below it (the first crossing is the same as on the whole grid).
+    ``hint`` (an angle per state, e.g. the last pass's answer) and ``rising_end`` (the angle
+    up to which each state's force does not decrease) skip the scan where they can: when
+    the grid cell of the hint ends below ``rising_end`` and its ends bracket the force, no
+    lower grid angle reaches it (the force is monotone there), so that cell is the first
+    crossing the scan would find."""
     shape = np.shape(req)
     req = np.asarray(req, dtype=float).reshape(-1)
     size = req.size
@@ -140,6 +145,19 @@ def _rising_slips(force, req, iterations: int = 8):
     f_lo, f_hi = np.zeros(size), np.zeros(size)
     ok = np.zeros(size, dtype=bool)
     pending = np.arange(size)
+    if hint is not None and rising_end is not None:
+        cell = np.searchsorted(ALPHA_GRID, np.nan_to_num(np.reshape(hint, -1), nan=-1.0), side="right")
+        cell = np.minimum(cell, ALPHA_GRID.size - 1)
+        end = np.reshape(rising_end, -1)
+        try_it = np.nonzero((cell >= 1) & (req > 1e-6) & (ALPHA_GRID[cell] <= end))[0]
+        if try_it.size:
+            c = cell[try_it]
+            ends = force(np.stack([ALPHA_GRID[c - 1], ALPHA_GRID[c]], axis=1), try_it) - req[try_it, None]
+            good = (ends[:, 0] < 0) & (ends[:, 1] >= 0)
+            rows = try_it[good]
+            ok[rows], j[rows] = True, c[good]
+            f_lo[rows], f_hi[rows] = ends[good, 0], ends[good, 1]
+            pending = np.setdiff1d(pending, rows, assume_unique=True)
     below = np.zeros(0)  # the force at the last angle of the previous piece, per pending state
     for part in GRID_CHUNKS:
         if pending.size == 0:
@@ -260,6 +278,14 @@ class WheelCurves:
             fy[rows], locked[rows] = f, lk
         return fy, locked
 
+    def rising_end(self):
+        """(2, N): the angle up to which each axle's side force does not decrease (both
+        wheels' :attr:`CombinedCurve.rising_end`, the smaller)."""
+        ends = np.empty((4, self.size))
+        for rows, curve in self.parts:
+            ends[rows] = np.reshape(curve.rising_end, (-1, self.size))
+        return np.minimum(ends[0::2], ends[1::2])
+
     def axle_rows(self, x, rows):
         """Side forces (len(rows), K) of the flattened axle states ``rows`` (axle·N + state,
         as the (2, N) axles of :meth:`axles`) at angles ``x`` (len(rows), K)."""
@@ -345,12 +371,14 @@ def _loads_and_forces(car: Car, m, n, delta, beta, radius):
     return {"side_front": s_f, "side_rear": s_r, "brake": brake, "loads": loads, "bfc": bfc, "speed_squared": v2}
 
 
-def _solve_at(car: Car, m, n, delta, beta, radius):
-    """:func:`_loads_and_forces` plus the axle slip angles that give the side forces."""
+def _solve_at(car: Car, m, n, delta, beta, radius, hint=None):
+    """:func:`_loads_and_forces` plus the axle slip angles that give the side forces
+    (``hint``: (2, …) angles near them, e.g. the last pass's, that may spare the grid scan)."""
     st = _loads_and_forces(car, m, n, delta, beta, radius)
     wheels = WheelCurves(car, st["loads"], st["bfc"])
     st["wheels"] = wheels
-    alpha = _rising_slips(wheels.axle_rows, np.stack([st["side_front"], st["side_rear"]]))
+    ends = None if hint is None else wheels.rising_end()
+    alpha = _rising_slips(wheels.axle_rows, np.stack([st["side_front"], st["side_rear"]]), hint=hint, rising_end=ends)
     st["alpha_front"], st["alpha_rear"] = alpha[0], alpha[1]
     return st
 
@@ -441,13 +469,15 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     converged = np.zeros(m.size, dtype=bool)
     last_change = np.full(m.size, np.inf)
     active = np.ones(m.size, dtype=bool)
+    last_alpha = np.full((2, m.size), np.nan)  # each state's last slip angles: the next pass's bracket hint
     history: list[tuple[np.ndarray, np.ndarray]] = []  # previous (δ, β) of every state
     changes: list[np.ndarray] = []  # the step of every still-active state, each pass
     for k in range(iterations):
         idx = np.nonzero(active)[0]
         if idx.size == 0:
             break
-        st = _solve_at(car, m[idx], n[idx], delta[idx], beta[idx], radius)
+        st = _solve_at(car, m[idx], n[idx], delta[idx], beta[idx], radius, hint=last_alpha[:, idx])
+        last_alpha[0, idx], last_alpha[1, idx] = st["alpha_front"], st["alpha_rear"]
         new_delta = car.wheelbase / radius + st["alpha_front"] - st["alpha_rear"]
         new_beta = st["alpha_rear"] - car.b / radius
         solved = np.isfinite(new_delta)
@@ -470,7 +500,7 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     # states still creeping at the iteration limit count as converged if the last step was
     # below ACCEPT rad (1e-4 deg): near the limit the fixed point is approached slowly
     converged |= last_change < ACCEPT
-    st = _solve_at(car, m, n, delta, beta, radius)
+    st = _solve_at(car, m, n, delta, beta, radius, hint=last_alpha)
     alpha_f, alpha_r, loads, bfc = st["alpha_front"], st["alpha_rear"], st["loads"], st["bfc"]
     slope_f, slope_r = slopes_along_solution(car, st, m, n, delta, beta, radius)
     locked = st["wheels"].wheels(np.nan_to_num(np.stack([alpha_f, alpha_r])))[1]

@@ -227,6 +227,18 @@ class CombinedCurve:
         fy, locked = self._evaluate(q, None)
         return fy, locked
 
+    @property
+    def rising_end(self):
+        """Per wheel state, the slip angle (rad) up to which the side force does not decrease:
+        the end of the first run of non-decreasing samples (the interpolating cubic is
+        monotone where they are), at most the lock angle; −1 for the pure curve (unknown)."""
+        if self.pure:
+            return np.full(np.shape(self.fz), -1.0)
+        falls = np.diff(self.fy, axis=-1) < 0
+        last = np.where(falls.any(axis=-1), np.argmax(falls, axis=-1), self.fy.shape[-1] - 1)
+        end = np.take_along_axis(self.alpha, last[..., None], axis=-1)[..., 0]
+        return np.minimum(end, self.alpha_lock)
+
     def over_rows(self, alphas, rows):
         """(F_y, locked) of some wheel states only: ``rows`` indexes the flattened states,
         ``alphas`` (len(rows), K) gives each its K slip angles (rad). The same values as

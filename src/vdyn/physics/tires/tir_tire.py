@@ -396,6 +396,17 @@ class TirCombinedCurve:
             return fy, np.zeros(fy.shape, dtype=bool)
         return self._evaluate(q, self.fy, self.slopes, self.alpha_lock, self.locked_fy, self.scale)
 
+    @property
+    def rising_end(self):
+        """Per wheel state, the slip angle (rad) up to which the side force does not decrease
+        (the first run of non-decreasing samples: the shape-preserving cubic is monotone
+        there), at most the lock angle; −1 for the pure curve (unknown)."""
+        if self.pure:
+            return np.full(np.shape(self.fz), -1.0)
+        falls = np.diff(self.fy, axis=-1) < 0
+        last = np.where(falls.any(axis=-1), np.argmax(falls, axis=-1), self.fy.shape[-1] - 1)
+        return np.minimum(np.take_along_axis(self.alpha, last[..., None], axis=-1)[..., 0], self.alpha_lock)
+
     def over_rows(self, alphas, rows):
         """(F_y, locked) of the flattened wheel states ``rows`` at angles ``alphas``
         (len(rows), K): the values :meth:`over` gives those states."""
