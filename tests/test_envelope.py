@@ -17,6 +17,7 @@ from vdyn.commands import calculate
 from vdyn.errors import InputError
 from vdyn.physics import envelope as phys
 from vdyn.spec.loader import load_spec
+from vdyn.vehicle import Vehicle
 
 combined_braking_envelope = partial(calculate, "combined-braking-envelope")
 handling_diagram = partial(calculate, "handling-diagram")
@@ -38,7 +39,7 @@ def table(result):
 
 
 def test_friction_circle_holds_at_every_limit(saloon):
-    car, _ = build_car(load_spec(SALOON), None)
+    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
     top = max(car.front.mu, car.rear.mu)
     for row in table(saloon):
         if row["max_lateral_acceleration_g"] is None:
@@ -74,7 +75,9 @@ def test_zero_deceleration_agrees_with_handling_diagram_on_every_bundled_car():
     for path in sorted(VEHICLES.glob("*.toml")):
         spec = load_spec(str(path))
         try:
-            car, _ = build_car(spec, None)  # the envelope's car, solved at m = 0 only (no summary grid)
+            car, _ = build_car(
+                Vehicle.from_spec(spec), None
+            )  # the envelope's car, solved at m = 0 only (no summary grid)
         except InputError:
             continue  # the car lacks the envelope's data
         n_max, why, _, ok = max_cornering(car, np.array([0.0]), radius)
@@ -97,8 +100,8 @@ def test_both_commands_use_one_stability_slope():
     # dS/dα along the steady-state solution, the same for the same car and state (near the
     # limit, where the frozen-load slope the envelope used was 7 % off at the rear)
     spec = load_spec(SALOON)
-    car, _ = build_car(spec, None)
-    model = handling_model(spec, None, radius=45.8)[0]
+    car, _ = build_car(Vehicle.from_spec(spec), None)
+    model = handling_model(Vehicle.from_spec(spec), None, radius=45.8)[0]
     levels = np.array([0.2, 0.25])
     state = phys.quasi_steady_state(car, np.zeros(2), levels, 45.8)
     front, rear = model.derivatives(levels)
@@ -152,7 +155,7 @@ def test_brake_bias_decides_plough_or_spin_at_high_deceleration():
 
 
 def test_delta_beta_iteration_converges_and_satisfies_the_geometry(saloon):
-    car, _ = build_car(load_spec(SALOON), None)
+    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
     for row in table(saloon)[:5]:
         m, n = row["deceleration_g"], row["max_lateral_acceleration_g"]
         s = phys.quasi_steady_state(car, np.array([m]), np.array([n * 0.98]), 45.8)
@@ -213,7 +216,7 @@ def test_missing_inputs_are_named():
 @settings(max_examples=100, deadline=None)
 @given(m=st.floats(0.0, 0.6), ay=st.floats(0.0, 0.6))
 def test_wheel_loads_sum_to_the_weight(m, ay):
-    car, _ = build_car(load_spec(SALOON), None)
+    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
     loads = phys.wheel_loads(car, np.array(m * G0), np.array(ay * G0))
     assert sum(float(x) for x in loads) == pytest.approx(car.weight, rel=1e-12)
     assert all(float(x) >= 0 for x in loads)

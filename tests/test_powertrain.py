@@ -18,11 +18,12 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from conftest import G0, IN, LBF, VEHICLES
-from vdyn.calculators.acceleration import acceleration
+from vdyn.calculators import acceleration as acceleration_module
 from vdyn.errors import InputError
 from vdyn.physics import powertrain as phys
 from vdyn.physics import traction as trac
 from vdyn.spec.loader import LoadedSpec, load_spec, validate_data
+from vdyn.vehicle import Vehicle
 
 RPM = math.pi / 30
 PROBLEM = VEHICLES / "bma4723-drivetrain-problem.toml"
@@ -34,6 +35,11 @@ EFF = (0.966, 0.967, 0.972, 0.973, 0.970)
 I_T = (0.1469, 0.1017, 0.091, 0.0565, 0.0339)
 NF, ETA_F = 2.92, 0.99
 R = 0.3198  # m, the slides' 31.98 cm radius
+
+
+def acceleration(loaded, **options):
+    """The calculator on a loaded spec's vehicle."""
+    return acceleration_module.acceleration(Vehicle.from_spec(loaded), **options)
 
 
 def rows(result):
@@ -54,7 +60,6 @@ def test_radius_from_revs_per_km():
     # r = 2.0092/(2 pi) = 0.31978 m ("31.98 cm radius")
     r = 1000 / (2 * math.pi * 497.7)
     assert r == pytest.approx(0.31978, abs=5e-6)
-    from vdyn.vehicle import Vehicle
 
     only_revs = spec({"tires": {"revs_per_km": 497.7}})
     assert Vehicle.from_spec(only_revs).rear.tire.rolling_radius == pytest.approx(r, rel=1e-12)

@@ -11,12 +11,13 @@ import pytest
 
 from conftest import VEHICLES, spec_text
 from test_understeer import from_text
-from vdyn.calculators.tire import tire
+from vdyn.calculators import tire as tire_module
 from vdyn.calculators.tire_fit import read_points, tire_fit
 from vdyn.errors import InputError
 from vdyn.physics.tires.fit import fit_magic_formula, toml_block
 from vdyn.physics.tires.magic_formula import MagicFormulaTire
 from vdyn.spec.loader import load_spec
+from vdyn.vehicle import Vehicle
 
 MASS = {"front_axle_load": '"8000 N"', "rear_axle_load": '"7000 N"'}
 MODELS = {
@@ -26,6 +27,11 @@ MODELS = {
     "brush": {"model": '"brush"', "cornering_stiffness": '"1200 N/deg"', "mu": "0.9", "pneumatic_trail": '"20 mm"'},
     "burckhardt": {"model": '"burckhardt"', "surface": '"dry-asphalt"'},
 }
+
+
+def tire(loaded, **options):
+    """The calculator on a loaded spec's vehicle."""
+    return tire_module.tire(Vehicle.from_spec(loaded), **options)
 
 
 def model_spec(name):

@@ -121,7 +121,7 @@ def test_an_ambiguous_tyre_definition_is_an_input_error_naming_the_keys(model_li
 def test_the_magic_formula_nominal_load_is_one_value_for_the_car():
     # default W/4 on both axles: the same tyre follows the same mu(F_z) law front and rear
     from vdyn.calculators.cornering import CorneringSetup
-    from vdyn.calculators.needs import Needs
+    from vdyn.vehicle import Vehicle
 
     text = spec_text(
         mass={"front_axle_load": 9000, "rear_axle_load": 6000},
@@ -129,7 +129,7 @@ def test_the_magic_formula_nominal_load_is_one_value_for_the_car():
         road={"mu": 1.0},
         tires={"model": '"magic-formula"', "cornering_stiffness": '"1200 N/deg"'},
     )
-    setup = CorneringSetup(Needs(from_text(text), "handling-diagram"))
+    setup = CorneringSetup(Vehicle.from_spec(from_text(text)))
     front, rear = setup.tire("front", 1.0), setup.tire("rear", 1.0)
     assert front.nominal_load == rear.nominal_load == pytest.approx(15000 / 4)
     assert float(front.mu_at(3000.0)) == pytest.approx(float(rear.mu_at(3000.0)))
@@ -137,7 +137,7 @@ def test_the_magic_formula_nominal_load_is_one_value_for_the_car():
         front.mu_at(3000.0)
     ) == pytest.approx(1.02)
     # an explicit tires.nominal_load wins, for both axles
-    setup = CorneringSetup(Needs(from_text(text, ["tires.nominal_load=4000"]), "handling-diagram"))
+    setup = CorneringSetup(Vehicle.from_spec(from_text(text, ["tires.nominal_load=4000"])))
     assert setup.tire("front", 1.0).nominal_load == setup.tire("rear", 1.0).nominal_load == 4000
 
 
@@ -146,13 +146,16 @@ def test_yaw_inertia_one_rule():
     from vdyn.calculators.envelope import build_car
     from vdyn.calculators.handling import handling_model
     from vdyn.spec.loader import load_spec
+    from vdyn.vehicle import Vehicle
 
     saloon = str(VEHICLES / "rrl-lr314-saloon.toml")
     m = 10680 / G0
     k = math.sqrt(1768 / m)
     agreeing = load_spec(saloon, [f"mass.yaw_radius_of_gyration={k * 1.001}"])  # 0.2 % apart: accepted
-    assert build_car(agreeing, None)[0].yaw_inertia == pytest.approx(1768)  # yaw_inertia is the one used
-    assert handling_model(agreeing, None)[0].radius_of_gyration == pytest.approx(k)
+    assert build_car(Vehicle.from_spec(agreeing), None)[0].yaw_inertia == pytest.approx(
+        1768
+    )  # yaw_inertia is the one used
+    assert handling_model(Vehicle.from_spec(agreeing), None)[0].radius_of_gyration == pytest.approx(k)
     with pytest.raises(InputError) as exc:
         load_spec(saloon, [f"mass.yaw_radius_of_gyration={k * 1.05}"])
     assert "mass.yaw_radius_of_gyration: contradicts mass.yaw_inertia" in exc.value.lines[0]

@@ -34,9 +34,19 @@ def test_every_spec_key_resolves_on_the_vehicle():
     assert v.value("brakes.proportioning").front_share == pytest.approx(0.6667)
 
 
-def test_calculators_never_read_the_spec():
-    # spec -> vehicle -> physics -> result: only vehicle.py reads the validated spec
-    for path in sorted((ROOT / "src" / "vdyn" / "calculators").glob("*.py")):
+def test_only_the_vehicle_reads_the_spec():
+    # spec -> vehicle -> physics -> result: outside the spec layer itself, only
+    # Vehicle.from_spec reads the validated spec (LoadedSpec.spec)
+    src = ROOT / "src" / "vdyn"
+    for path in sorted(src.rglob("*.py")):
+        if path.name == "vehicle.py" or path.parent.name == "spec":
+            continue
         tree = ast.parse(Path(path).read_text())
-        reads = [node.lineno for node in ast.walk(tree) if isinstance(node, ast.Attribute) and node.attr == "spec"]
-        assert not reads, f"{path.name} reads .spec at lines {reads}"
+        reads = [
+            node.lineno
+            for node in ast.walk(tree)
+            if isinstance(node, ast.Attribute)
+            and node.attr == "spec"
+            and not (isinstance(node.value, ast.Name) and node.value.id in ("c", "check", "o"))  # a check's own spec
+        ]
+        assert not reads, f"{path.relative_to(src)} reads .spec at lines {reads}"

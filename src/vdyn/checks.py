@@ -8,7 +8,7 @@ import sys
 from dataclasses import dataclass
 from typing import Any
 
-from vdyn.commands import CALCULATORS, compute, parse_options
+from vdyn.commands import CALCULATORS, compute, parse_options, vehicle_of
 from vdyn.errors import InputError, Problem
 from vdyn.result import Column, Exact, Result
 from vdyn.spec.loader import LoadedSpec, load_spec, parse_toml, read_source
@@ -73,12 +73,15 @@ class Evaluator:
 
     def __init__(self):
         self._cache: dict[tuple, dict[str, Any]] = {}
+        self._vehicles: dict[int, Any] = {}
 
     def summary(self, loaded: LoadedSpec, command: str, options: dict[str, Any]) -> dict[str, Any]:
         key = (id(loaded), command, tuple(sorted((k, repr(v)) for k, v in options.items())))
         if key not in self._cache:
             kwargs = parse_options(command, options)
-            self._cache[key] = compute(command, loaded, kwargs).summary_si()
+            if id(loaded) not in self._vehicles:  # one vehicle per spec, for all its checks
+                self._vehicles[id(loaded)] = vehicle_of(loaded)
+            self._cache[key] = compute(command, self._vehicles[id(loaded)], kwargs).summary_si()
         return self._cache[key]
 
 
@@ -236,11 +239,11 @@ def run_checks(
                 )
             ],
         )
-    _check_work([(spec, [*spec.spec.checks, *(base[i] for i in m)]) for spec, m in zip(loaded, mine, strict=True)])
+    _check_work([(spec, [*spec.checks, *(base[i] for i in m)]) for spec, m in zip(loaded, mine, strict=True)])
     evaluator = Evaluator()
     outcomes: list[Outcome] = []
     for spec, m in zip(loaded, mine, strict=True):
-        outcomes += evaluate(spec, list(enumerate(spec.spec.checks)), evaluator, spec.source)
+        outcomes += evaluate(spec, list(enumerate(spec.checks)), evaluator, spec.source)
         if m and baseline:
             outcomes += evaluate(spec, [(i, base[i]) for i in m], evaluator, baseline)
     result = _as_result(outcomes, specs, loaded, skipped)
@@ -414,10 +417,10 @@ def snapshot_toml(specs: list[str], overrides: list[str], rel_tolerance: float, 
         )
     entries = []
     for source in specs:
-        loaded = load_spec(source, overrides)
+        vehicle = vehicle_of(load_spec(source, overrides))
         for command in chosen:
             try:
-                summary = compute(command, loaded, parse_options(command, {})).summary_si()
+                summary = compute(command, vehicle, parse_options(command, {})).summary_si()
             except InputError:
                 if commands:  # asked for explicitly: say why it cannot run
                     raise

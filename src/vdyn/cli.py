@@ -179,7 +179,7 @@ def run(
                 if isinstance(loaded, InputError):
                     raise loaded
                 result = compute(command, loaded, kwargs)
-                result.context = context_columns(loaded.spec, combo)
+                result.context = context_columns(loaded, combo)
                 results.append(result)
         except InputError as exc:
             if debug:

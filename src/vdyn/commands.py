@@ -666,12 +666,11 @@ def check_work(command: str, kwargs: dict[str, Any], runs: int, sweeping: bool =
         )
 
 
-def precheck(command: str, loaded, kwargs: dict[str, Any]) -> None:
+def precheck(command: str, vehicle, kwargs: dict[str, Any]) -> None:
     """Spec-dependent option limits and present-but-unusable spec values, before any work."""
-    spec = loaded.spec
     problems = []
     radius = kwargs.get("radius")
-    wheelbase = spec.geometry.wheelbase
+    wheelbase = vehicle.wheelbase
     if radius is not None and wheelbase is not None and radius <= wheelbase:
         problems.append(
             Problem(
@@ -681,7 +680,7 @@ def precheck(command: str, loaded, kwargs: dict[str, Any]) -> None:
             )
         )
     if command == "combined-braking-envelope":
-        prop = spec.brakes.proportioning
+        prop = vehicle.brakes.proportioning
         if prop is not None and prop.kind == "valve":
             problems.append(
                 Problem(
@@ -691,7 +690,7 @@ def precheck(command: str, loaded, kwargs: dict[str, Any]) -> None:
                 )
             )
     if problems:
-        raise InputError(loaded.source, problems)
+        raise InputError(vehicle.source, problems)
 
 
 def _explain(exc: InputError) -> InputError:
@@ -714,21 +713,31 @@ def _explain(exc: InputError) -> InputError:
     return InputError(exc.source, problems) if changed else exc
 
 
-def compute(command: str, loaded, kwargs: dict[str, Any]):
-    """Run one calculator on one spec: spec-dependent checks first, clear messages after."""
-    precheck(command, loaded, kwargs)
+def vehicle_of(spec_or_vehicle):
+    """The :class:`vdyn.vehicle.Vehicle` of a loaded spec (built here), or the vehicle itself."""
+    from vdyn.vehicle import Vehicle
+
+    return spec_or_vehicle if isinstance(spec_or_vehicle, Vehicle) else Vehicle.from_spec(spec_or_vehicle)
+
+
+def compute(command: str, vehicle, kwargs: dict[str, Any]):
+    """Run one calculator on one vehicle (or loaded spec): spec-dependent checks first, clear
+    messages after."""
+    vehicle = vehicle_of(vehicle)
+    precheck(command, vehicle, kwargs)
     try:
-        return CALCULATORS[command].function(loaded, **kwargs)
+        return CALCULATORS[command].function(vehicle, **kwargs)
     except InputError as exc:
         raise _explain(exc) from None
 
 
-def calculate(command: str, loaded, **kwargs: Any):
-    """Run one calculator with SI keyword values; the options not given take their registry
-    defaults (for library use and tests; the CLI and ``check`` go through :func:`compute`)."""
+def calculate(command: str, vehicle, **kwargs: Any):
+    """Run one calculator with SI keyword values on a vehicle (or loaded spec); the options not
+    given take their registry defaults (for library use and tests; the CLI and ``check`` go
+    through :func:`compute`)."""
     full = parse_options(command, {})
     full.update(kwargs)
-    return compute(command, loaded, full)
+    return compute(command, vehicle, full)
 
 
 def _road_load():

@@ -12,8 +12,7 @@ import sys
 from dataclasses import dataclass
 from functools import lru_cache
 
-from vdyn import G0
-from vdyn.units import QUANTITIES
+from vdyn.units import QUANTITIES, weight_of_mass
 
 
 class QuantityError(ValueError):
@@ -263,7 +262,7 @@ def _unit_factor(units: tuple[tuple[str, int], ...], dimension: str) -> float:
     q = ureg.Quantity(1.0, unit)
     try:
         if dimension == "axle_load" and q.check("[mass]"):
-            return float(q.to("kg").magnitude) * G0
+            return float(weight_of_mass(q.to("kg").magnitude))
         if dimension == "dimensionless":
             return float(q.to("dimensionless").magnitude)
         return float(q.to(target.si_unit).magnitude)

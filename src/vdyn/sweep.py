@@ -42,17 +42,14 @@ def combinations(sweeps: list[str]) -> list[list[tuple[str, object]]]:
     return [list(combo) for combo in itertools.product(*axes)]
 
 
-def context_columns(spec, combo: list[tuple[str, object]]) -> list[tuple[Column, object]]:
-    """Leading columns for one combination: the swept values as the spec holds them (SI)."""
+def context_columns(loaded, combo: list[tuple[str, object]]) -> list[tuple[Column, object]]:
+    """Leading columns for one combination: the swept values as the validated spec holds them (SI)."""
     from vdyn.spec.reference import dimension_of
     from vdyn.units import output_kind
 
     out = []
     for key, _ in combo:
-        node = spec
-        for part in key.split("."):
-            node = getattr(node, part, None)
         dimension = dimension_of(key)
         kind = output_kind(dimension) if dimension else "number"
-        out.append((Column(key.replace(".", "_").replace("-", "_"), kind), node))
+        out.append((Column(key.replace(".", "_").replace("-", "_"), kind), loaded.value(key)))
     return out

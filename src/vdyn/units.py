@@ -242,6 +242,17 @@ def si_label(kind: str) -> str:
     return unit.replace("*", "·").replace("^2", "²").replace("^3", "³")
 
 
+def mass_of_weight(weight):
+    """A weight (N) as the mass (kg) that standard gravity gives it: the kilogram-force of the
+    spec, where an axle load given in kg is a weight and a yaw radius of gyration needs m = W/g."""
+    return weight / G0
+
+
+def weight_of_mass(mass):
+    """A mass (kg) as its weight (N) under standard gravity: ``"952 kg"`` as an axle load."""
+    return mass * G0
+
+
 def in_g(acceleration):
     """An acceleration (m/s², float or array) as a multiple of standard gravity, for the
     physics functions whose levels are in g (LR 314's y, m, n)."""

@@ -15,7 +15,7 @@ from typing import Any
 
 import numpy as np
 
-from vdyn.physics.loads import mass_of_weight
+from vdyn.physics.loads import cg_to_front_axle, cg_to_rear_axle, mass_of_weight
 from vdyn.spec.rules import axle_tire_model, axle_tire_value, yaw_inertia
 
 TIRE_FIELDS: tuple[str, ...] = (
@@ -322,7 +322,19 @@ class Vehicle:
 
     @property
     def mass(self) -> float | None:
-        return None if self.weight is None else float(mass_of_weight(self.weight))
+        return None if self.weight is None else mass_of_weight(self.weight)
+
+    @property
+    def a(self) -> float | None:
+        """Front axle to CG (m): a = L·W_r/W (moments about the front axle)."""
+        f, r, L = self.front.static_load, self.rear.static_load, self.wheelbase
+        return None if f is None or r is None or L is None else cg_to_front_axle(f, r, L)
+
+    @property
+    def b(self) -> float | None:
+        """CG to rear axle (m): b = L·W_f/W."""
+        f, r, L = self.front.static_load, self.rear.static_load, self.wheelbase
+        return None if f is None or r is None or L is None else cg_to_rear_axle(f, r, L)
 
     def axle(self, name: str) -> AxleData:
         return self.front if name == "front" else self.rear

@@ -7,14 +7,14 @@ from typing import Any
 
 import numpy as np
 
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.needs import Need, known, require
 from vdyn.calculators.traction import own_configuration
 from vdyn.physics import powertrain as phys
 from vdyn.physics import traction as trac
 from vdyn.physics.aero import air_drag_factor
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
 from vdyn.units import display_size
+from vdyn.vehicle import Vehicle
 
 KPH, MPH = display_size("speed"), display_size("speed", "us")  # m/s
 SPEED_STEP = 5 * KPH  # default rows: every 5 km/h
@@ -96,28 +96,34 @@ def _traction(vehicle, mu, radius, notes):
     return force, grade if math.isfinite(grade) else None, own
 
 
+def _drive_axle(vehicle: Vehicle) -> str:
+    """The axle whose tyres' radius sets the road speed: the front for front drive, else the rear."""
+    return "front" if vehicle.driveline.driven == "front" else "rear"
+
+
+NEEDS = (
+    Need("engine", present=lambda v: v.powertrain is not None and v.powertrain.engine is not None),
+    Need("transmission.ratios", present=lambda v: v.powertrain is not None and v.powertrain.ratios is not None),
+    Need("driveline.final_drive_ratio"),
+    Need("tires.rolling_radius", present=lambda v: v.axle(_drive_axle(v)).tire.rolling_radius is not None),
+)
+
+
 def acceleration(
-    loaded: LoadedSpec, *, mu: float | None = None, table: str | None = None, speeds: list[float] | None = None
+    vehicle: Vehicle, *, mu: float | None = None, table: str | None = None, speeds: list[float] | None = None
 ) -> Result:
     """Tractive effort per gear, shift points, top speed, the full-throttle run and the
     gear table (Gillespie eqs 2-1 … 2-11, the traction limit of eqs 2-23 … 2-26)."""
-    needs = Needs(loaded, "acceleration")
-    vehicle = needs.vehicle
+    require(vehicle, "acceleration", NEEDS)
     p = vehicle.powertrain
-    if p is None or p.engine is None:
-        needs.report("engine")
-    if p is None or p.ratios is None:
-        needs.report("transmission.ratios")
-    nf = needs.get("driveline.final_drive_ratio")
-    axle = "front" if vehicle.driveline.driven == "front" else "rear"
-    radius = needs.tire(axle, "rolling_radius")
-    needs.check()
+    nf = known(vehicle.driveline.final_drive_ratio)
+    radius = known(vehicle.axle(_drive_axle(vehicle)).tire.rolling_radius)
     mu = mu if mu is not None else vehicle.road_mu
     notes: list[str] = []
     if vehicle.driveline.driven == "all" and vehicle.front.tire.rolling_radius not in (None, radius):
         notes.append("all-wheel drive on tyres of different radius: the rear tyres' radius is used")
 
-    # needs.check() refused a spec without an engine or gears
+    # require() refused a spec without an engine or gears
     assert p is not None and p.engine is not None and p.ratios is not None
     assert p.inertias is not None and p.efficiencies is not None
     e = p.engine

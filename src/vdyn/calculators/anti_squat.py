@@ -5,13 +5,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.needs import Need, known, require
 from vdyn.physics import anti_squat as phys
 from vdyn.physics.loads import mass_of_weight
 from vdyn.physics.ride import ride_rate
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
 from vdyn.units import display_size
+from vdyn.vehicle import Vehicle
 
 ONE_G = display_size("acceleration")  # m/s^2: the pitch angle at 1 g is the gradient (rad per g)
 ROW_POINTS = 21  # rows: -|ax| ... +|ax|
@@ -44,26 +44,40 @@ def brake_front_share(vehicle) -> tuple[float | None, str]:
     return (b.front_gain / rf) / (b.front_gain / rf + b.rear_gain / rr), f"the brake gains and tyre radii ({where})"
 
 
-def anti_squat(loaded: LoadedSpec, *, ax: float | None = None) -> Result:
+def _one_driven_axle(vehicle: Vehicle, options) -> bool:
+    return vehicle.driveline.driven in ("front", "rear")
+
+
+def _driven_is(end: str):
+    return lambda vehicle, options: vehicle.driveline.driven == end
+
+
+NEEDS = (
+    Need("mass.front_axle_load"),
+    Need("mass.rear_axle_load"),
+    Need("mass.cg_height"),
+    Need("geometry.wheelbase"),
+    Need("driveline.driven"),
+    Need("driveline.axle", when=_one_driven_axle),
+    *(Need(f"suspension.geometry.{end}_pivot_height", when=_driven_is(end)) for end in ("front", "rear")),
+    *(Need(f"suspension.geometry.{end}_pivot_length", when=_driven_is(end)) for end in ("front", "rear")),
+    Need(
+        "tires.rolling_radius",
+        when=lambda v, o: _one_driven_axle(v, o) and v.driveline.axle == "independent",
+        present=lambda v: v.axle(known(v.driveline.driven)).tire.rolling_radius is not None,
+    ),
+)
+
+
+def anti_squat(vehicle: Vehicle, *, ax: float | None = None) -> Result:
     """Anti-squat of the driven axle, anti-dive of the front, their 100 % and zero-pitch
     geometries, and the pitch angle per g and at ``ax`` (negative: braking)."""
     ax = ONE_G if ax is None else ax
-    needs = Needs(loaded, "anti-squat")
-    wf = needs.get("mass.front_axle_load")
-    wr = needs.get("mass.rear_axle_load")
-    h = needs.get("mass.cg_height")
-    wheelbase = needs.get("geometry.wheelbase")
-    driven = needs.get("driveline.driven")
-    vehicle = needs.vehicle
+    require(vehicle, "anti-squat", NEEDS)
+    wf, wr = known(vehicle.front.static_load), known(vehicle.rear.static_load)
+    h, wheelbase, driven = known(vehicle.cg_height), known(vehicle.wheelbase), known(vehicle.driveline.driven)
     sv = vehicle.side_view
-    axle_type = None
-    if driven in ("front", "rear"):
-        axle_type = needs.get("driveline.axle")
-        needs.get(f"suspension.geometry.{driven}_pivot_height")
-        needs.get(f"suspension.geometry.{driven}_pivot_length")
-        if axle_type == "independent":
-            needs.tire(driven, "rolling_radius")
-    needs.check()
+    axle_type = vehicle.driveline.axle if driven in ("front", "rear") else None
     notes: list[str] = []
     mass = mass_of_weight(wf + wr)
     pivots = {
@@ -81,7 +95,7 @@ def anti_squat(loaded: LoadedSpec, *, ax: float | None = None) -> Result:
         )
     else:
         if axle_type == "independent":
-            r_drive = vehicle.axle(driven).tire.rolling_radius or 0.0  # given: needs.check() passed
+            r_drive = vehicle.axle(driven).tire.rolling_radius or 0.0  # given: require() passed
         e, d = pivots[driven]
         anti_squat_value = float(phys.anti_percentage(e, d, h, wheelbase, 1.0, r_drive))
         full = float(phys.full_anti_e_over_d(h, wheelbase, d, 1.0, r_drive))

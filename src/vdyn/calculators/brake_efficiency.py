@@ -4,12 +4,20 @@ from __future__ import annotations
 
 import numpy as np
 
-from vdyn.calculators.needs import Chassis, Needs
+from vdyn.calculators.needs import AXLE_LOADS, CG_HEIGHT, ROAD_MU, Need, known, require
 from vdyn.physics import braking as phys
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
+from vdyn.vehicle import Vehicle
 
-#: Default front application pressures: 500 kPa to 10 MPa in 500 kPa steps.
+NEEDS = (
+    *AXLE_LOADS,
+    CG_HEIGHT,
+    Need("brakes.front_gain"),
+    Need("brakes.rear_gain"),
+    Need("brakes.proportioning"),
+    Need("tires.rolling_radius"),
+    ROAD_MU,
+)
 
 COLUMNS = [
     Column("front_pressure", "pressure"),
@@ -28,12 +36,12 @@ COLUMNS = [
 class BrakeSystem:
     """Line pressures and axle brake forces as functions of the front application pressure."""
 
-    def __init__(self, needs: Needs):
-        self.front_gain = needs.get("brakes.front_gain")
-        self.rear_gain = needs.get("brakes.rear_gain")
-        self.proportioning = needs.get("brakes.proportioning")
-        self.front_radius = needs.tire("front", "rolling_radius")
-        self.rear_radius = needs.tire("rear", "rolling_radius")
+    def __init__(self, vehicle: Vehicle):
+        self.front_gain = vehicle.brakes.front_gain
+        self.rear_gain = vehicle.brakes.rear_gain
+        self.proportioning = known(vehicle.brakes.proportioning)
+        self.front_radius = vehicle.front.tire.rolling_radius
+        self.rear_radius = vehicle.rear.tire.rolling_radius
 
     def forces(self, front_pressure):
         """(rear pressure, front force, rear force) for front pressures (eqs 3-31, 3-32)."""
@@ -50,23 +58,23 @@ class BrakeSystem:
 
     def breakpoints(self) -> list[float]:
         """Front pressures where the system is piecewise linear: 0, the knee, and far beyond."""
-        knee = [self.proportioning.knee_pressure] if self.proportioning.kind == "valve" else []
+        knee = [known(self.proportioning.knee_pressure)] if self.proportioning.kind == "valve" else []
         return [0.0, *knee, 1e12]
 
 
-def brake_efficiency(loaded: LoadedSpec, *, mu: float | None, pressures: list[float]) -> Result:
+def brake_efficiency(vehicle: Vehicle, *, mu: float | None, pressures: list[float]) -> Result:
     """Gillespie eqs 3-21 … 3-33 over a list of front application pressures."""
-    needs = Needs(loaded, "brake-efficiency")
-    car = Chassis(needs)
-    brakes = BrakeSystem(needs)
-    mu = needs.mu(mu)
-    needs.check()
+    require(vehicle, "brake-efficiency", NEEDS, mu=mu)
+    mu = vehicle.road_mu if mu is None else mu
+    assert mu is not None
+    car = vehicle
+    brakes = BrakeSystem(vehicle)
 
     p = np.asarray(pressures, dtype=float)
     rear_p, ff, fr = brakes.forces(p)
     decel = phys.deceleration_g(ff, fr, car.weight)
     decel_si = phys.deceleration(ff, fr, car.mass)
-    wf, wr = phys.braking_axle_loads(car.front_static, car.rear_static, car.cg_height, car.wheelbase, decel)
+    wf, wr = phys.braking_axle_loads(car.front.static_load, car.rear.static_load, car.cg_height, car.wheelbase, decel)
     with np.errstate(divide="ignore", invalid="ignore"):
         mu_f = np.where(wf > 0, ff / wf, np.nan)
         mu_r = np.where(wr > 0, fr / wr, np.nan)
@@ -104,7 +112,7 @@ def brake_efficiency(loaded: LoadedSpec, *, mu: float | None, pressures: list[fl
     xs = np.asarray(brakes.breakpoints())
     _, bf, br = brakes.forces(xs)
     margin_f, margin_r = phys.lockup_margins(
-        bf, br, car.front_static, car.rear_static, car.cg_height, car.wheelbase, mu
+        bf, br, car.front.static_load, car.rear.static_load, car.cg_height, car.wheelbase, mu
     )
     p_front = phys.first_root_piecewise_linear(xs, margin_f)
     p_rear = phys.first_root_piecewise_linear(xs, margin_r)
@@ -129,8 +137,10 @@ def brake_efficiency(loaded: LoadedSpec, *, mu: float | None, pressures: list[fl
         (Column("efficiency_at_lockup", "percent"), eff_lock),
         (
             Column("ideal_front_share"),
-            float(phys.ideal_front_share(car.front_static, car.rear_static, car.cg_height, car.wheelbase, mu)),
+            float(
+                phys.ideal_front_share(car.front.static_load, car.rear.static_load, car.cg_height, car.wheelbase, mu)
+            ),
         ),
         (Column("mu"), mu),
     ]
-    return Result("brake-efficiency", needs.vehicle.name, needs.vehicle.source, summary, COLUMNS, rows, notes)
+    return Result("brake-efficiency", vehicle.name, vehicle.source, summary, COLUMNS, rows, notes)

@@ -9,7 +9,7 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from vdyn.calculators.needs import Chassis, Needs
+from vdyn.calculators.needs import Need, known
 from vdyn.physics import loads
 from vdyn.physics.tires import Tire, make_tire
 from vdyn.physics.tires.brush import slip_stiffness
@@ -39,22 +39,22 @@ TIRE_KEYS += ("contact_pressure", "tread_stiffness", "contact_length", "surface"
 class AxleTires:
     """The tyres of one axle as the spec gives them (per tyre)."""
 
-    def __init__(self, needs: Needs, axle: str):
+    def __init__(self, vehicle: Vehicle, axle: str):
         self.axle = axle
-        self.model_name = needs.vehicle.axle(axle).tire.model
-        self.table = needs.tire(axle, "cornering_stiffness_table", optional=True)
-        self.constant = needs.tire(axle, "cornering_stiffness", optional=True)
-        self.camber_stiffness = needs.tire(axle, "camber_stiffness", optional=True, default=0.0)
-        self.pneumatic_trail = needs.tire(axle, "pneumatic_trail", optional=True, default=0.0)
-        self.params = {k: needs.tire(axle, k, optional=True) for k in TIRE_KEYS}
-        # ---- tir ---- a .tir file is the whole model; its camber stiffness and trail at the static load
+        data = vehicle.axle(axle).tire
+        self.model_name = data.model
+        self.table = data.cornering_stiffness_table
+        self.constant = data.cornering_stiffness
+        self.camber_stiffness = data.camber_stiffness or 0.0
+        self.pneumatic_trail = data.pneumatic_trail or 0.0
+        self.params = {k: getattr(data, k) for k in TIRE_KEYS}
+        # a .tir file is the whole model; its camber stiffness and trail at the static load
         self.tir_tire: TirTire | None = None
-        tir = needs.tire(axle, "tir", optional=True)
-        if tir is not None:
-            tir_tire = make_tire("tir", tir=tir)
+        if data.tir is not None:
+            tir_tire = make_tire("tir", tir=data.tir)
             assert isinstance(tir_tire, TirTire)
             self.tir_tire = tir_tire
-            load = needs.vehicle.axle(axle).static_load
+            load = vehicle.axle(axle).static_load
             if load is not None:
                 self.camber_stiffness = float(tir_tire.camber_thrust_stiffness(load / 2))
                 tir_tire.camber_stiffness = self.camber_stiffness  # the camber thrust of handling-diagram
@@ -144,17 +144,26 @@ def suspension_of(vehicle: Vehicle) -> SimpleNamespace:
     return SimpleNamespace(**out)
 
 
+def has_stiffness(vehicle: Vehicle) -> bool:
+    """Both axles' tyres give a cornering stiffness (from any of their sources)."""
+    return all(AxleTires(vehicle, axle).has_stiffness for axle in ("front", "rear"))
+
+
+#: The cornering stiffness of both axles' tyres, from whichever source their model has.
+STIFFNESS = Need("tires.cornering_stiffness", present=has_stiffness)
+
+
 class CorneringSetup:
     """Axle loads, geometry, tyres, roll and lateral transfer for the cornering commands."""
 
-    def __init__(self, needs: Needs, *, require_stiffness: bool = True):
-        vehicle = self.vehicle = needs.vehicle
-        self.car = Chassis(needs, cg_height=False)
+    def __init__(self, vehicle: Vehicle):
+        self.vehicle = vehicle
+        self.weight, self.mass = known(vehicle.weight), known(vehicle.mass)
+        self.a, self.b, self.wheelbase = known(vehicle.a), known(vehicle.b), known(vehicle.wheelbase)
+        self.front_load, self.rear_load = known(vehicle.front.static_load), known(vehicle.rear.static_load)
         self.cg_height = vehicle.cg_height
-        self.front = AxleTires(needs, "front")
-        self.rear = AxleTires(needs, "rear")
-        if require_stiffness and not (self.front.has_stiffness and self.rear.has_stiffness):
-            needs.report("tires.cornering_stiffness")
+        self.front = AxleTires(vehicle, "front")
+        self.rear = AxleTires(vehicle, "rear")
         self.suspension = suspension_of(vehicle)
         self.front_track = vehicle.front.track
         self.rear_track = vehicle.rear.track
@@ -165,7 +174,7 @@ class CorneringSetup:
     @property
     def nominal_load(self) -> float:
         """``tires.nominal_load`` for every tyre, by :func:`vdyn.spec.rules.nominal_load`."""
-        return rules.nominal_load(None, self.car.weight)
+        return rules.nominal_load(None, self.weight)
 
     @property
     def yaw_inertia(self) -> float | None:
@@ -174,15 +183,7 @@ class CorneringSetup:
 
     def tire(self, axle: str, road_mu: float | None) -> Tire:
         """The force model of one axle's tyres (per tyre)."""
-        return getattr(self, axle).model(road_mu=road_mu, weight=self.car.weight)
-
-    @property
-    def front_load(self) -> float:
-        return self.car.front_static
-
-    @property
-    def rear_load(self) -> float:
-        return self.car.rear_static
+        return getattr(self, axle).model(road_mu=road_mu, weight=self.weight)
 
     def static_tire_stiffness(self) -> tuple[float, float]:
         return float(self.front.stiffness(self.front_load / 2)), float(self.rear.stiffness(self.rear_load / 2))
@@ -222,7 +223,7 @@ class CorneringSetup:
             return None
         s = self.suspension
         return self.cg_height - loads.roll_axis_height_at_cg(
-            s.front_roll_center_height, s.rear_roll_center_height, self.car.a, self.car.wheelbase
+            s.front_roll_center_height, s.rear_roll_center_height, self.a, self.wheelbase
         )
 
     def roll_gradient(self) -> float | None:
@@ -244,7 +245,7 @@ class CorneringSetup:
         ]
         if absent:
             return None
-        g = float(loads.roll_gradient(self.car.weight, self.h1, s.front_roll_stiffness, s.rear_roll_stiffness))
+        g = float(loads.roll_gradient(self.weight, self.h1, s.front_roll_stiffness, s.rear_roll_stiffness))
         if not math.isfinite(g):
             self.notes.append("roll stiffness is less than W·h1: the body has no steady roll angle")
             return None
@@ -282,7 +283,7 @@ class CorneringSetup:
             )
         if model == "share":
             return loads.lateral_transfer_share(
-                ay, self.car.weight, self.cg_height, self.front_track, self.rear_track, s.lateral_transfer_front_share
+                ay, self.weight, self.cg_height, self.front_track, self.rear_track, s.lateral_transfer_front_share
             )
         zero = np.zeros_like(np.asarray(ay, dtype=float))
         return zero, zero

@@ -3,16 +3,18 @@ radius while braking steadily, and how control is lost (Harris & Riley LR 314 §
 
 from __future__ import annotations
 
+from typing import NoReturn
+
 import numpy as np
 
-from vdyn.calculators.cornering import CorneringSetup, tir_notes
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.cornering import STIFFNESS, AxleTires, CorneringSetup, tir_notes
+from vdyn.calculators.needs import AXLE_LOADS, Need, known, require
 from vdyn.physics import envelope as phys
 from vdyn.physics.aero import air_drag_factor, drive_front_share
 from vdyn.physics.envelope_limits import envelope_summary, max_cornering, steer_states
 from vdyn.result import Column, Result
-from vdyn.spec.loader import LoadedSpec
 from vdyn.units import in_g
+from vdyn.vehicle import Vehicle
 
 DEFAULT_DECELS_G = [round(0.01 * i, 10) for i in range(51)]  # 0:0.5:0.01 g
 
@@ -39,24 +41,33 @@ STEER_COLUMNS = [
 ]
 
 
-def build_car(loaded: LoadedSpec, mu: float | None) -> tuple[phys.Car, list[str]]:
-    needs = Needs(loaded, "combined-braking-envelope")
-    setup = CorneringSetup(needs, require_stiffness=False)
-    vehicle = needs.vehicle
-    needs.get("mass.cg_height")
-    needs.get("geometry.front_track")
-    needs.get("geometry.rear_track")
-    share = needs.get("brakes.proportioning")
-    if setup.yaw_inertia is None:
-        needs.get("mass.yaw_inertia")
+def _road_mu_needed(vehicle: Vehicle, options) -> bool:
+    """Some axle's tyres take their friction from the road: no tyre mu, no own friction law."""
+    return any(
+        (tires := AxleTires(vehicle, axle)).params["mu"] is None and not tires.own_friction
+        for axle in ("front", "rear")
+    )
+
+
+NEEDS = (
+    *AXLE_LOADS,
+    Need("mass.cg_height"),
+    Need("geometry.front_track"),
+    Need("geometry.rear_track"),
+    Need("brakes.proportioning"),
+    Need("mass.yaw_inertia"),
+    STIFFNESS,
+    Need("road.mu", when=_road_mu_needed, option="mu"),
+)
+
+
+def build_car(vehicle: Vehicle, mu: float | None) -> tuple[phys.Car, list[str]]:
+    """The quasi-steady model's inputs (:class:`vdyn.physics.envelope.Car`) and the notes."""
+    require(vehicle, "combined-braking-envelope", NEEDS, mu=mu)
+    setup = CorneringSetup(vehicle)
+    share = vehicle.brakes.proportioning
+    assert share is not None
     road_mu = mu if mu is not None else vehicle.road_mu
-    for axle in ("front", "rear"):
-        tires = getattr(setup, axle)
-        if not tires.has_stiffness:
-            needs.report("tires.cornering_stiffness")
-        if tires.params["mu"] is None and road_mu is None and not tires.own_friction:
-            needs.get("road.mu")
-    needs.check()
     setup.require_positive_stiffness()
     if setup.transfer_model() is None:
         s = setup.suspension
@@ -67,9 +78,9 @@ def build_car(loaded: LoadedSpec, mu: float | None) -> tuple[phys.Car, list[str]
         ):
             from vdyn.errors import InputError, Problem
 
-            limit = setup.car.weight * (setup.h1 or 0.0)
+            limit = setup.weight * (setup.h1 or 0.0)
             raise InputError(
-                loaded.source,
+                vehicle.source,
                 [
                     Problem(
                         "suspension.front_roll_stiffness",
@@ -80,21 +91,19 @@ def build_car(loaded: LoadedSpec, mu: float | None) -> tuple[phys.Car, list[str]
                 ],
             )
         raise_missing(
-            loaded,
+            vehicle,
             "suspension.lateral_transfer_front_share",
             "both roll stiffnesses or suspension.lateral_transfer_front_share",
         )
-    if share.kind == "fixed":
-        front_share = share.front_share
-    else:
-        front_share = None
+    if share.kind != "fixed":
         raise_missing(
-            loaded, "brakes.proportioning", '{ kind = "fixed", front_share = ... } (a valve has no single ratio)'
+            vehicle, "brakes.proportioning", '{ kind = "fixed", front_share = ... } (a valve has no single ratio)'
         )
-    car = setup.car
+    front_share = known(share.front_share)
+    car = setup
     inertia = setup.yaw_inertia
-    assert inertia is not None and vehicle.cg_height is not None  # needs.check() refused them missing
-    drive_front = drive_front_share(vehicle.driveline.driven or "rear", car.front_static, car.weight)
+    assert inertia is not None and vehicle.cg_height is not None  # require() refused them missing
+    drive_front = drive_front_share(vehicle.driveline.driven or "rear", car.front_load, car.weight)
     aero = vehicle.aero
     aero_factor = air_drag_factor(aero.air_density, aero.drag_coefficient, aero.frontal_area)
     notes = list(setup.notes)
@@ -118,18 +127,18 @@ def build_car(loaded: LoadedSpec, mu: float | None) -> tuple[phys.Car, list[str]
     ), notes
 
 
-def raise_missing(loaded, key, expected):
+def raise_missing(vehicle: Vehicle, key: str, expected: str) -> NoReturn:
     from vdyn.errors import InputError, Problem
 
     raise InputError(
-        loaded.source, [Problem(key, f"missing; combined-braking-envelope needs it (expected {expected})")]
+        vehicle.source, [Problem(key, f"missing; combined-braking-envelope needs it (expected {expected})")]
     )
 
 
 def combined_braking_envelope(
-    loaded: LoadedSpec, *, mu: float | None, radius: float, decels: list[float] | None, table: str
+    vehicle: Vehicle, *, mu: float | None, radius: float, decels: list[float] | None, table: str
 ) -> Result:
-    car, notes = build_car(loaded, mu)
+    car, notes = build_car(vehicle, mu)
     user_decels = decels is not None
     m = in_g(np.asarray(decels, dtype=float)) if user_decels else np.asarray(DEFAULT_DECELS_G)
     n_max, why, state, ok = max_cornering(car, m, radius)
@@ -147,7 +156,7 @@ def combined_braking_envelope(
     notes.extend(tir_notes(front=car.front, rear=car.rear))  # ---- tir ----
     if table == "steer":
         rows = steer_rows(car, m, n_max, radius)
-        return Result("combined-braking-envelope", loaded.name, loaded.source, summary, STEER_COLUMNS, rows, notes)
+        return Result("combined-braking-envelope", vehicle.name, vehicle.source, summary, STEER_COLUMNS, rows, notes)
     rows = []
     for i in range(m.size):
         if not ok[i]:
@@ -169,7 +178,7 @@ def combined_braking_envelope(
                 *bfc,
             ]
         )
-    result = Result("combined-braking-envelope", loaded.name, loaded.source, summary, COLUMNS, rows, notes)
+    result = Result("combined-braking-envelope", vehicle.name, vehicle.source, summary, COLUMNS, rows, notes)
     result.plot_data = {"decel": m, "n": n_max, "limit": why, "radius": radius}
     return result
 

@@ -6,14 +6,15 @@ import math
 
 import numpy as np
 
-from vdyn.calculators.cornering import CorneringSetup, tir_notes
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.cornering import AxleTires, CorneringSetup, tir_notes
+from vdyn.calculators.envelope import _road_mu_needed
+from vdyn.calculators.needs import AXLE_LOADS, Need, require
 from vdyn.physics import handling as phys
 from vdyn.physics.aero import air_drag_factor, drive_front_share
 from vdyn.physics.psi_alpha import BOTH_AXLES_TOLERANCE, PsiAlphaCar, PsiAxle, radius_of_gyration
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
 from vdyn.units import in_g
+from vdyn.vehicle import Vehicle
 
 DEFAULT_RADIUS = 100.0  # m, when neither --radius nor --speed is given
 LEVEL_STEP = 0.02  # default a_y/g steps
@@ -33,34 +34,42 @@ HANDLING_COLUMNS = [
 PSI_COLUMNS = [Column("slip_angle", "angle"), Column("front_psi"), Column("rear_psi")]
 
 
+def _axle_tires_give(vehicle: Vehicle, table: bool) -> bool:
+    """The axles of the table model (``table``) or of the other models have what they need:
+    measured curves for a table, else a cornering stiffness from any source."""
+    out = True
+    for axle in ("front", "rear"):
+        tires = AxleTires(vehicle, axle)
+        if (tires.model_name == "table") == table:
+            out = out and (bool(tires.params["curves"]) if table else tires.has_stiffness)
+    return out
+
+
+NEEDS = (
+    *AXLE_LOADS,
+    Need("tires.curves", present=lambda v: _axle_tires_give(v, table=True)),
+    Need("tires.cornering_stiffness", present=lambda v: _axle_tires_give(v, table=False)),
+    Need("road.mu", when=_road_mu_needed, option="mu"),
+)
+
+
 def handling_model(
-    loaded: LoadedSpec, mu: float | None, *, drive: bool = True, radius: float | None = None, speed: float | None = None
+    vehicle: Vehicle, mu: float | None, *, drive: bool = True, radius: float | None = None, speed: float | None = None
 ) -> tuple[PsiAlphaCar, list[str]]:
     """The spec's car as Harris & Riley's ψ–α model (physics/psi_alpha.py), and the notes of
     the inputs: every missing key reported at once. Without a radius or speed, the turn
     is :data:`DEFAULT_RADIUS`."""
     if radius is None and speed is None:
         radius = DEFAULT_RADIUS
-    needs = Needs(loaded, "handling-diagram")
-    setup = CorneringSetup(needs, require_stiffness=False)
-    road_mu = needs.mu(mu) if (mu is not None or needs.vehicle.road_mu is not None) else None
-    for axle in ("front", "rear"):
-        tires = getattr(setup, axle)
-        if tires.model_name == "table":
-            if not tires.params["curves"]:
-                needs.report("tires.curves")
-        elif not tires.has_stiffness:
-            needs.report("tires.cornering_stiffness")
-        if tires.params["mu"] is None and road_mu is None and not tires.own_friction:
-            needs.get("road.mu")
-    needs.check()
+    require(vehicle, "handling-diagram", NEEDS, mu=mu)
+    setup = CorneringSetup(vehicle)
+    road_mu = mu if mu is not None else vehicle.road_mu
     setup.require_positive_stiffness()
-    vehicle = needs.vehicle
-    car = setup.car
+    car = setup
     s = setup.suspension
     roll = setup.roll_gradient() or 0.0
     driven = vehicle.driveline.driven
-    drive_front = drive_front_share(driven, car.front_static, car.weight)
+    drive_front = drive_front_share(driven, car.front_load, car.weight)
     trail, ks = setup.front.pneumatic_trail, setup.steering_stiffness
     aligning = trail / ks if (trail and ks) else 0.0
     axles = {}
@@ -110,7 +119,7 @@ def handling_model(
 
 
 def handling_diagram(
-    loaded: LoadedSpec,
+    vehicle: Vehicle,
     *,
     mu: float | None,
     levels: list[float] | None,
@@ -125,7 +134,7 @@ def handling_diagram(
         raise OptionError("--speed", "give --radius or --speed, not both")
     if radius is None and speed is None:
         radius = DEFAULT_RADIUS
-    model, notes = handling_model(loaded, mu, drive=drive, radius=radius, speed=speed)
+    model, notes = handling_model(vehicle, mu, drive=drive, radius=radius, speed=speed)
     limit, y_sat, axle, behaviour = model.limit()
     d0f, d0r = model.derivatives(np.array([0.0]))
     linear_k = float(d0f[0] - d0r[0])  # rad per g
@@ -157,7 +166,7 @@ def handling_diagram(
     if table == "psi":
         notes.extend(tir_notes(front=model.front.tire, rear=model.rear.tire))  # ---- tir ----
         return Result(
-            "handling-diagram", loaded.name, loaded.source, summary, PSI_COLUMNS, psi, notes, plot_data=plot_data
+            "handling-diagram", vehicle.name, vehicle.source, summary, PSI_COLUMNS, psi, notes, plot_data=plot_data
         )
 
     y = in_g(np.asarray(levels, dtype=float)) if levels is not None else np.arange(0.0, limit, LEVEL_STEP)
@@ -196,7 +205,7 @@ def handling_diagram(
         )
     notes.extend(tir_notes(front=model.front.tire, rear=model.rear.tire))  # ---- tir ----
     return Result(
-        "handling-diagram", loaded.name, loaded.source, summary, HANDLING_COLUMNS, rows, notes, plot_data=plot_data
+        "handling-diagram", vehicle.name, vehicle.source, summary, HANDLING_COLUMNS, rows, notes, plot_data=plot_data
     )
 
 

@@ -1,16 +1,23 @@
-"""Collecting the spec values a command needs, and reporting all that are missing at once."""
+"""What each calculator needs of a vehicle, declared as one table per calculator.
+
+A calculator module holds ``NEEDS``: a tuple of :class:`Need` rows, each a dotted spec key
+(the name the user writes), when it is needed (always, or under a condition on the vehicle
+and the options), and how its presence is tested. :func:`require` evaluates the table and
+raises one :class:`~vdyn.errors.InputError` naming every missing key at once, with the
+expected form from :data:`EXPECT`; a calculator past ``require`` reads the vehicle directly.
+"""
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from typing import Any, TypeVar
 
 from vdyn.errors import InputError, Problem
-from vdyn.physics import loads
-from vdyn.physics.loads import cg_to_front_axle, cg_to_rear_axle
-from vdyn.spec.loader import LoadedSpec
 from vdyn.vehicle import Vehicle
 
-_EXPECT = {
+#: What a missing key expects, in the error line "KEY: missing; COMMAND needs it (expected …)".
+EXPECT = {
     "mass.front_axle_load": 'a force or a mass, e.g. "952 kg"',
     "mass.rear_axle_load": 'a force or a mass, e.g. "839 kg"',
     "mass.cg_height": 'a length, e.g. "0.53 m"',
@@ -33,79 +40,73 @@ _EXPECT = {
     "driveline.axle": '"solid" or "independent"',
 }
 
-
-class Needs:
-    """The vehicle of a spec (:class:`vdyn.vehicle.Vehicle`, built once) and the values
-    ``command`` asks of it by their dotted spec keys; :meth:`check` raises for every
-    missing one at once, from the one table of what each key expects."""
-
-    def __init__(self, loaded: LoadedSpec, command: str):
-        self.vehicle = Vehicle.from_spec(loaded)
-        self.command = command
-        self.missing: list[str] = []
-
-    def get(self, dotted: str, *, optional: bool = False, default: Any = None) -> Any:
-        value = self.vehicle.value(dotted)
-        if value is None:
-            if not optional and dotted not in self.missing:
-                self.missing.append(dotted)
-            return default
-        return value
-
-    def tire(self, axle: str, name: str, *, optional: bool = False, default: Any = None) -> Any:
-        """A per-tyre value of one axle (``[tires.<axle>]`` over the shared ``[tires]``);
-        reported missing as ``tires.<name>``."""
-        value = self.vehicle.value(f"tires.{axle}.{name}")
-        if value is None:
-            if not optional and f"tires.{name}" not in self.missing:
-                self.missing.append(f"tires.{name}")
-            return default
-        return value
-
-    def report(self, dotted: str) -> None:
-        """Report ``dotted`` missing (a key whose absence the command finds for itself)."""
-        if dotted not in self.missing:
-            self.missing.append(dotted)
-
-    def mu(self, override: float | None) -> float:
-        """The road friction: the option, else ``road.mu`` (recorded as missing if absent,
-        which :meth:`check` refuses, so a caller past ``check()`` holds a float)."""
-        return override if override is not None else self.get("road.mu")
-
-    def check(self) -> None:
-        if self.missing:
-            raise InputError(
-                self.vehicle.source,
-                [
-                    Problem(key, f"missing; {self.command} needs it (expected {_EXPECT.get(key, 'a value')})")
-                    for key in self.missing
-                ],
-            )
+Condition = Callable[[Vehicle, Mapping[str, Any]], bool]
+T = TypeVar("T")
 
 
-class Chassis:
-    """Derived basics every calculator uses: W, a, b, L, h (SI)."""
+@dataclass(frozen=True)
+class Need:
+    """One row of a calculator's table.
 
-    def __init__(self, needs: Needs, *, cg_height: bool = True):
-        self.front_static = needs.get("mass.front_axle_load")
-        self.rear_static = needs.get("mass.rear_axle_load")
-        self.wheelbase = needs.get("geometry.wheelbase")
-        self.cg_height = needs.get("mass.cg_height") if cg_height else None
+    ``key``: the dotted spec key reported when missing (``tires.<name>`` for a per-tyre value).
+    ``when``: needed only where ``when(vehicle, options)`` holds (default: always).
+    ``option``: an option keyword whose value, when given, stands in for the spec value
+    (``mu`` for ``road.mu``). ``present``: the presence test where the key is not a plain
+    vehicle attribute (default: :meth:`Vehicle.value` is not None; for ``tires.<name>`` on
+    ``axles``, each of those axles' value).
+    """
 
-    @property
-    def weight(self) -> float:
-        return self.front_static + self.rear_static
+    key: str
+    when: Condition | None = None
+    option: str | None = None
+    present: Callable[[Vehicle], bool] | None = None
+    axles: tuple[str, ...] = ("front", "rear")
 
-    @property
-    def mass(self) -> float:
-        return loads.mass_of_weight(self.weight)
+    def missing(self, vehicle: Vehicle, options: Mapping[str, Any]) -> bool:
+        if self.when is not None and not self.when(vehicle, options):
+            return False
+        if self.option is not None and options.get(self.option) is not None:
+            return False
+        if self.present is not None:
+            return not self.present(vehicle)
+        if self.key.startswith("tires."):
+            name = self.key.removeprefix("tires.")
+            return any(vehicle.value(f"tires.{axle}.{name}") is None for axle in self.axles)
+        return vehicle.value(self.key) is None
 
-    @property
-    def a(self) -> float:
-        """Front axle to CG."""
-        return cg_to_front_axle(self.front_static, self.rear_static, self.wheelbase)
 
-    @property
-    def b(self) -> float:
-        """CG to rear axle."""
-        return cg_to_rear_axle(self.front_static, self.rear_static, self.wheelbase)
+#: The rows most calculators start with: the axle loads and the wheelbase (W, a, b, L).
+AXLE_LOADS = (Need("mass.front_axle_load"), Need("mass.rear_axle_load"), Need("geometry.wheelbase"))
+CG_HEIGHT = Need("mass.cg_height")
+ROAD_MU = Need("road.mu", option="mu")
+
+
+def missing(vehicle: Vehicle, needs: tuple[Need, ...], options: Mapping[str, Any] | None = None) -> list[str]:
+    """The keys of ``needs`` that ``vehicle`` lacks, each once, in table order."""
+    out: list[str] = []
+    for need in needs:
+        if need.key not in out and need.missing(vehicle, options or {}):
+            out.append(need.key)
+    return out
+
+
+def missing_error(vehicle: Vehicle, command: str, keys: list[str]) -> InputError:
+    return InputError(
+        vehicle.source,
+        [Problem(key, f"missing; {command} needs it (expected {EXPECT.get(key, 'a value')})") for key in keys],
+    )
+
+
+def require(vehicle: Vehicle, command: str, needs: tuple[Need, ...], **options: Any) -> None:
+    """Raise for every key of the table that ``vehicle`` lacks, all at once."""
+    keys = missing(vehicle, needs, options)
+    if keys:
+        raise missing_error(vehicle, command, keys)
+
+
+def known(value: T | None) -> T:
+    """A value the calculator's table made :func:`require` check present (for the type checker:
+    a vehicle value is ``None`` where the spec leaves it out)."""
+    if value is None:
+        raise RuntimeError("a value require() checked present is missing")
+    return value

@@ -5,11 +5,11 @@ from __future__ import annotations
 
 import math
 
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.needs import Need, require
 from vdyn.physics import ride as phys
 from vdyn.physics.loads import mass_of_weight
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
+from vdyn.vehicle import Vehicle
 
 ENDS = ("front", "rear")
 
@@ -29,7 +29,15 @@ COLUMNS = [
 ]
 
 
-def ride(loaded: LoadedSpec) -> Result:
+NEEDS = (
+    Need("mass.front_axle_load"),
+    Need("mass.rear_axle_load"),
+    Need("ride.front_spring_rate"),
+    Need("ride.rear_spring_rate"),
+)
+
+
+def ride(vehicle: Vehicle) -> Result:
     """Per-end ride rate and frequency, and the 2-DOF bounce/pitch modes of the sprung mass.
 
     Sprung mass: the axle loads over g less two wheels' unsprung mass at each end (an
@@ -38,13 +46,10 @@ def ride(loaded: LoadedSpec) -> Result:
     that sprung mass, its own CG (from the sprung masses at the two ends) and the axle ride
     rates; its centres are measured from that CG, positive ahead.
     """
-    needs = Needs(loaded, "ride")
-    front_load = needs.get("mass.front_axle_load")
-    rear_load = needs.get("mass.rear_axle_load")
-    springs = {end: needs.get(f"ride.{end}_spring_rate") for end in ENDS}
-    needs.check()
-    vehicle = needs.vehicle
+    require(vehicle, "ride", NEEDS)
+    front_load, rear_load = vehicle.front.static_load, vehicle.rear.static_load
     r = vehicle.ride
+    springs = {end: getattr(r, f"{end}_spring_rate") for end in ENDS}
     notes: list[str] = []
 
     loads = {"front": front_load, "rear": rear_load}

@@ -7,14 +7,14 @@ import math
 
 import numpy as np
 
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.needs import Need, require
 from vdyn.errors import OptionError
 from vdyn.physics import road_load as phys
 from vdyn.physics.aero import air_drag_factor
 from vdyn.physics.loads import mass_of_weight
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
 from vdyn.units import display_size
+from vdyn.vehicle import Vehicle
 
 
 def kph(speed: float) -> float:
@@ -40,29 +40,75 @@ COLUMNS = [
 ]
 
 
+def _weight_wanted(always: bool):
+    """When the weight is needed: always (a stop), or for rolling resistance and grade."""
+
+    def when(v: Vehicle, options) -> bool:
+        return v.road_load.weight is None and (
+            always or v.aero.rolling_resistance_coefficient is not None or v.road_load.grade != 0.0
+        )
+
+    return when
+
+
+def weight_needs(always: bool) -> tuple[Need, ...]:
+    """The weight's rows: ``mass.weight`` when neither axle load is given, else the missing one."""
+    wanted = _weight_wanted(always)
+    front, rear = (lambda v: v.front.static_load is None), (lambda v: v.rear.static_load is None)
+    return (
+        Need("mass.weight", when=lambda v, o: wanted(v, o) and front(v) and rear(v)),
+        Need("mass.front_axle_load", when=lambda v, o: wanted(v, o) and front(v) and not rear(v)),
+        Need("mass.rear_axle_load", when=lambda v, o: wanted(v, o) and rear(v) and not front(v)),
+    )
+
+
+def _lift_pair(v: Vehicle) -> bool:
+    return v.road_load.lift_coefficient_front is not None and v.road_load.lift_coefficient_rear is not None
+
+
+def _moments(v: Vehicle, options) -> bool:
+    """A moment coefficient (or a front lift, which makes one) that needs a reference length."""
+    rl = v.road_load
+    return any(
+        c is not None
+        for c in (
+            rl.pitching_moment_coefficient,
+            rl.yawing_moment_coefficient,
+            rl.rolling_moment_coefficient,
+            rl.lift_coefficient_front,
+        )
+    )
+
+
+def _coefficients(v: Vehicle, options) -> bool:
+    """Some aerodynamic coefficient is given, which needs the frontal area."""
+    rl = v.road_load
+    return _moments(v, options) or any(
+        c is not None for c in (v.aero.drag_coefficient, rl.lift_coefficient, rl.side_force_coefficient)
+    )
+
+
+#: The aerodynamic rows: a reference length (the wheelbase by default) for the moments and
+#: the front/rear lift pair, the frontal area for any coefficient.
+AERO_NEEDS = (
+    Need("geometry.wheelbase", when=_moments, present=lambda v: v.road_load.reference_length is not None),
+    Need("geometry.wheelbase", when=lambda v, o: _lift_pair(v)),
+    Need("aero.frontal_area", when=_coefficients),
+)
+NEEDS = (*weight_needs(always=False), *AERO_NEEDS)
+
+
 class RoadLoadModel:
     """The road-load forces of one vehicle as functions of speed (SI), from its spec data.
 
     Coefficients left out are none (0), as the contract says; what an absent key removes is
-    listed in :attr:`absent`. Used by ``road-load`` and ``stopping``.
+    listed in :attr:`absent`. Used by ``road-load`` and ``stopping``, whose tables
+    (:data:`NEEDS`, :func:`weight_needs`) hold what it needs.
     """
 
-    def __init__(self, needs: Needs, *, weight: bool = True, axle_loads: bool = False):
-        v = needs.vehicle
+    def __init__(self, v: Vehicle):
         rl = v.road_load
         a = v.aero
-        # The weight is needed for a stop, and for rolling resistance and grade when there are any;
-        # with axle_loads the caller reports the axle loads instead.
-        if (
-            rl.weight is None
-            and not axle_loads
-            and (weight or a.rolling_resistance_coefficient is not None or rl.grade != 0.0)
-        ):
-            loads = [v.front.static_load, v.rear.static_load]
-            if loads == [None, None]:
-                needs.report("mass.weight")
-            else:
-                needs.report("mass.front_axle_load" if loads[0] is None else "mass.rear_axle_load")
         self.weight = rl.weight  # None only for road-load without rolling resistance and grade
         self.grade = rl.grade
         self.density = a.air_density
@@ -76,18 +122,12 @@ class RoadLoadModel:
         self.cym, self.crm = rl.yawing_moment_coefficient, rl.rolling_moment_coefficient
         self.length = rl.reference_length
         self.cpm = rl.pitching_moment_coefficient
-        moments = [c for c in (self.cpm, self.cym, self.crm, lift_front) if c is not None]
-        if moments and self.length is None:
-            needs.report("geometry.wheelbase")  # the default reference length
         if lift_front is not None and lift_rear is not None:
             # PM about the mid-wheelbase = (L_f − L_r)·L_wb/2 = q·A·L·C_PM.
-            wheelbase = needs.get("geometry.wheelbase")
+            wheelbase = v.wheelbase
             if wheelbase is not None and self.length is not None:
                 self.cpm = (lift_front - lift_rear) / 2 * wheelbase / self.length
-        coefficients = [self.cd, self.cl, self.cs, self.cpm, self.cym, self.crm]
         self.area = a.frontal_area
-        if self.area is None and any(c is not None for c in coefficients):
-            needs.report("aero.frontal_area")
         #: the two big road loads the spec leaves out (the others are zero for most cars)
         self.absent = [name for name, c in (("drag", self.cd), ("rolling resistance", self.f_o)) if c is None]
 
@@ -96,7 +136,7 @@ class RoadLoadModel:
         return None if self.weight is None else float(mass_of_weight(self.weight))
 
     def required_mass(self) -> float:
-        """M (kg) where the command required the weight (its ``needs.check()`` has passed)."""
+        """M (kg) where the command required the weight (its ``require()`` has passed)."""
         if self.weight is None:
             raise RuntimeError("the weight was required but is missing")
         return float(mass_of_weight(self.weight))
@@ -179,15 +219,13 @@ class RoadLoadModel:
 
 
 def road_load(
-    loaded: LoadedSpec, *, speeds: list[float], wind: float, wind_angle: float, speed: float, coast_to: float
+    vehicle: Vehicle, *, speeds: list[float], wind: float, wind_angle: float, speed: float, coast_to: float
 ) -> Result:
     """Road-load forces per ground speed (Gillespie ch. 4) in a wind of ``wind`` m/s against the
     car from ``wind_angle`` rad; summary at ``speed`` with the coast-down to ``coast_to`` (SI;
     the defaults are the registry's, :mod:`vdyn.commands`)."""
-    needs = Needs(loaded, "road-load")
-    model = RoadLoadModel(needs, weight=False)
-    needs.check()
-    vehicle = needs.vehicle
+    require(vehicle, "road-load", NEEDS)
+    model = RoadLoadModel(vehicle)
     if coast_to >= speed:
         raise OptionError(
             "--coast-to", f"not below --speed (given {kph(coast_to):g} km/h, expected less than {kph(speed):g} km/h)"

@@ -12,12 +12,12 @@ import math
 
 import numpy as np
 
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.needs import Need, known, require
 from vdyn.physics import loads
 from vdyn.physics import rollover as phys
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
 from vdyn.units import display_size
+from vdyn.vehicle import Vehicle
 
 KPH, MPH = display_size("speed"), display_size("speed", "us")  # m/s
 DEFAULT_SPEED = 100 * KPH  # the registry's defaults, for direct calls
@@ -62,8 +62,20 @@ def _side_loads(mass, a_y, a_z, track, h):
     return np.where(lifted, np.nan, inner), np.where(lifted, np.nan, outer), lifted
 
 
+NEEDS = tuple(
+    Need(key)
+    for key in (
+        "mass.front_axle_load",
+        "mass.rear_axle_load",
+        "mass.cg_height",
+        "geometry.front_track",
+        "geometry.rear_track",
+    )
+)
+
+
 def rollover(
-    loaded: LoadedSpec,
+    vehicle: Vehicle,
     *,
     speed: float | None = None,
     radius: float | None = None,
@@ -71,12 +83,9 @@ def rollover(
     target_ay: float | None = None,
     speeds: list[float] | None = None,
 ) -> Result:
-    needs = Needs(loaded, "rollover")
-    wf, wr = needs.get("mass.front_axle_load"), needs.get("mass.rear_axle_load")
-    h = needs.get("mass.cg_height")
-    tf, tr = needs.get("geometry.front_track"), needs.get("geometry.rear_track")
-    needs.check()
-    vehicle = needs.vehicle
+    require(vehicle, "rollover", NEEDS)
+    wf, wr, h = known(vehicle.front.static_load), known(vehicle.rear.static_load), known(vehicle.cg_height)
+    tf, tr = vehicle.front.track, vehicle.rear.track
     notes: list[str] = []
     speed = DEFAULT_SPEED if speed is None else speed
     radius = DEFAULT_RADIUS if radius is None else radius

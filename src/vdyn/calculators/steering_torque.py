@@ -14,12 +14,12 @@ import math
 import numpy as np
 
 from vdyn.calculators.cornering import CorneringSetup
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.needs import Need, known, require
 from vdyn.errors import InputError, OptionError, Problem
 from vdyn.physics import steering as phys
 from vdyn.result import Column, Result
-from vdyn.spec.loader import LoadedSpec
 from vdyn.units import in_g
+from vdyn.vehicle import Vehicle
 
 DEFAULT_STEER = [math.radians(d) for d in range(-45, 46, 5)]
 
@@ -38,35 +38,50 @@ COLUMNS = [
 ]
 
 
-def _wheel_loads(needs: Needs, wheel_loads, ay: float, notes: list[str]):
+def _loads_given(v: Vehicle, options) -> bool:
+    return options.get("wheel_loads") is not None
+
+
+def _transfer(v: Vehicle, options) -> bool:
+    """The wheel loads come from the roll model: no --wheel-loads and a lateral acceleration."""
+    return not _loads_given(v, options) and bool(options.get("ay"))
+
+
+NEEDS = (
+    Need("steering.kingpin_inclination"),
+    Need("steering.kingpin_offset"),
+    Need("steering.caster"),
+    Need("mass.front_axle_load", when=lambda v, o: not _loads_given(v, o)),
+    *(
+        Need(key, when=_transfer)
+        for key in (
+            "mass.rear_axle_load",
+            "geometry.wheelbase",
+            "mass.cg_height",
+            "geometry.front_track",
+            "geometry.rear_track",
+        )
+    ),
+    *(
+        Need(key, when=lambda v, o: _transfer(v, o) and v.lateral_transfer_front_share is None)
+        for key in ("suspension.front_roll_stiffness", "suspension.rear_roll_stiffness")
+    ),
+)
+
+
+def _wheel_loads(vehicle: Vehicle, wheel_loads, ay: float, notes: list[str]):
     """(left, right) front wheel loads in N: the option's, else static W_f/2 each plus the
     lateral transfer of the roll model at ``ay`` (the one ``understeer`` uses)."""
     if wheel_loads is not None:
-        if len(wheel_loads) != 2:
-            raise OptionError("--wheel-loads", f"not two loads (given {len(wheel_loads)} values, expected LEFT,RIGHT)")
-        needs.check()
         return float(wheel_loads[0]), float(wheel_loads[1])
+    wf = vehicle.front.static_load
+    assert wf is not None  # require() passed
     if ay == 0.0:
-        wf = needs.get("mass.front_axle_load")
-        needs.check()
         return wf / 2, wf / 2
-    for key in (
-        "mass.front_axle_load",
-        "mass.rear_axle_load",
-        "geometry.wheelbase",
-        "mass.cg_height",
-        "geometry.front_track",
-        "geometry.rear_track",
-    ):
-        needs.get(key)
-    if needs.vehicle.lateral_transfer_front_share is None:
-        needs.get("suspension.front_roll_stiffness")
-        needs.get("suspension.rear_roll_stiffness")
-    needs.check()
-    setup = CorneringSetup(needs, require_stiffness=False)
+    setup = CorneringSetup(vehicle)
     if setup.transfer_model() is None:
         raise InputError(
-            needs.vehicle.source,
+            vehicle.source,
             [
                 Problem(
                     "suspension.front_roll_stiffness",
@@ -87,20 +102,20 @@ def _wheel_loads(needs: Needs, wheel_loads, ay: float, notes: list[str]):
 
 
 def steering_torque(
-    loaded: LoadedSpec,
+    vehicle: Vehicle,
     *,
     steer: list[float] | None = None,
     wheel_loads: list[float] | None = None,
     ay: float | None = None,
 ) -> Result:
-    needs = Needs(loaded, "steering-torque")
-    lam = needs.get("steering.kingpin_inclination")
-    d = needs.get("steering.kingpin_offset")
-    nu = needs.get("steering.caster")
-    vehicle = needs.vehicle
+    if wheel_loads is not None and len(wheel_loads) != 2:
+        raise OptionError("--wheel-loads", f"not two loads (given {len(wheel_loads)} values, expected LEFT,RIGHT)")
     ay = float(ay or 0.0)
+    require(vehicle, "steering-torque", NEEDS, wheel_loads=wheel_loads, ay=ay)
+    g = vehicle.steering_geometry
+    lam, d, nu = known(g.kingpin_inclination), known(g.kingpin_offset), known(g.caster)
     notes: list[str] = []
-    left, right = _wheel_loads(needs, wheel_loads, ay, notes)  # checks every missing key at once
+    left, right = _wheel_loads(vehicle, wheel_loads, ay, notes)
 
     trail = vehicle.steering_geometry.mechanical_trail
     pneumatic = vehicle.front.tire.pneumatic_trail or 0.0

@@ -7,15 +7,16 @@ import math
 
 import numpy as np
 
+from vdyn.calculators import brake_efficiency
 from vdyn.calculators.brake_efficiency import BrakeSystem
-from vdyn.calculators.needs import Chassis, Needs
-from vdyn.calculators.road_load import RoadLoadModel
+from vdyn.calculators.needs import Need, require
+from vdyn.calculators.road_load import AERO_NEEDS, RoadLoadModel, weight_needs
 from vdyn.errors import OptionError
 from vdyn.physics import braking
 from vdyn.physics import road_load as phys
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
 from vdyn.units import in_g
+from vdyn.vehicle import Vehicle
 
 COLUMNS = [
     Column("initial_speed", "speed"),
@@ -43,15 +44,45 @@ def pedal_pressure(pedal_force, pedal_ratio, booster_gain, bore):
     return pedal_force * pedal_ratio * booster_gain / (math.pi * bore**2 / 4)
 
 
-def _brake_force_from_pressure(needs: Needs, car: Chassis, pressure: float, mu: float, notes: list[str]):
+def _through_brakes(v: Vehicle, options) -> bool:
+    """A pressure or a pedal force, not a deceleration: the brake system and its lockup."""
+    return options.get("decel") is None
+
+
+def _by_pedal(v: Vehicle, options) -> bool:
+    return options.get("pedal_force") is not None
+
+
+def _at_a_deceleration(need: Need):
+    """``need`` where a deceleration is given (the weight's rows, conditional themselves)."""
+    return lambda v, o: not _through_brakes(v, o) and (need.when is None or need.when(v, o))
+
+
+#: Through the brakes: brake-efficiency's table (loads, CG height, gains, proportioning, tyre
+#: radii, mu) and the pedal's keys; at a given deceleration, the weight. Then the aero rows.
+NEEDS = (
+    *(
+        Need(n.key, when=_through_brakes, option=n.option, present=n.present, axles=n.axles)
+        for n in brake_efficiency.NEEDS
+    ),
+    *(
+        Need(key, when=lambda v, o: _through_brakes(v, o) and _by_pedal(v, o))
+        for key in ("brakes.pedal_ratio", "brakes.master_cylinder_diameter")
+    ),
+    *(Need(n.key, when=_at_a_deceleration(n)) for n in weight_needs(always=True)),
+    *AERO_NEEDS,
+)
+
+
+def _brake_force_from_pressure(car: Vehicle, pressure: float, mu: float, notes: list[str]):
     """(front, rear) brake forces (N) at a front application pressure through the spec's brake
     system (``brake-efficiency``'s eqs 3-31/3-32), capped at the first lockup at ``mu``
     (eqs 3-23/3-24, solved exactly on the piecewise-linear pressure map)."""
-    brakes = BrakeSystem(needs)
+    brakes = BrakeSystem(car)
     xs = np.asarray(brakes.breakpoints())
     _, bf, br = brakes.forces(xs)
     margin_f, margin_r = braking.lockup_margins(
-        bf, br, car.front_static, car.rear_static, car.cg_height, car.wheelbase, mu
+        bf, br, car.front.static_load, car.rear.static_load, car.cg_height, car.wheelbase, mu
     )
     locks = {axle: braking.first_root_piecewise_linear(xs, m) for axle, m in (("front", margin_f), ("rear", margin_r))}
     found = {k: p for k, p in locks.items() if p is not None}
@@ -69,17 +100,16 @@ def _brake_force_from_pressure(needs: Needs, car: Chassis, pressure: float, mu: 
     return float(ff), float(fr)
 
 
-def _front_share(needs: Needs, brake_force: float) -> float | None:
+def _front_share(v: Vehicle, brake_force: float) -> float | None:
     """Front share of a total brake force through the spec's proportioning, or None without it."""
-    prop = needs.vehicle.brakes.proportioning
+    prop = v.brakes.proportioning
     if prop is None:
         return None
     if prop.kind == "fixed":
         return prop.front_share
-    v = needs.vehicle
     if None in (v.brakes.front_gain, v.brakes.rear_gain, v.front.tire.rolling_radius, v.rear.tire.rolling_radius):
         return None
-    brakes = BrakeSystem(needs)  # every value it reads is present
+    brakes = BrakeSystem(v)  # every value it reads is present
     xs = np.asarray(brakes.breakpoints())
     _, bf, br = brakes.forces(xs)
     p = float(np.interp(brake_force, bf + br, xs))
@@ -88,7 +118,7 @@ def _front_share(needs: Needs, brake_force: float) -> float | None:
 
 
 def stopping(
-    loaded: LoadedSpec,
+    vehicle: Vehicle,
     *,
     speeds: list[float],
     decel: float | None,
@@ -111,21 +141,15 @@ def stopping(
             f"{'more than one brake input given' if given else 'no brake input given'} "
             "(expected exactly one of --decel, --pressure, --pedal-force)",
         )
-    needs = Needs(loaded, "stopping")
+    require(vehicle, "stopping", NEEDS, decel=decel, pedal_force=pedal_force, mu=mu)
     notes: list[str] = []
     if decel is None:  # the brake system and its first lockup need the axle loads
-        car = Chassis(needs)
-        mu = needs.mu(mu)
-        BrakeSystem(needs)  # reports the brake keys missing
-        if pedal_force is not None:
-            ratio = needs.get("brakes.pedal_ratio")
-            bore = needs.get("brakes.master_cylinder_diameter")
-    model = RoadLoadModel(needs, axle_loads=decel is None)
-    needs.check()
-    vehicle = needs.vehicle
+        mu = vehicle.road_mu if mu is None else mu
+        ratio, bore = vehicle.road_load.pedal_ratio, vehicle.road_load.master_cylinder_diameter
+    model = RoadLoadModel(vehicle)
     if decel is not None:
         brake_force = decel * model.required_mass()
-        share = _front_share(needs, brake_force)
+        share = _front_share(vehicle, brake_force)
         limit = mu if mu is not None else vehicle.road_mu
         if limit is not None and in_g(decel) > limit * (1 + 1e-12):
             notes.append(f"--decel {in_g(decel):g} g is more than mu = {limit:g} gives: the wheels would lock")
@@ -136,11 +160,11 @@ def stopping(
             )
     else:
         if pedal_force is not None:
-            assert ratio is not None and bore is not None  # needs.check() passed
+            assert ratio is not None and bore is not None  # require() passed
             pressure = pedal_pressure(pedal_force, ratio, vehicle.road_load.booster_gain, bore)
             notes.append(f"pedal force {pedal_force:.4g} N gives a front line pressure of {pressure / 1e3:.4g} kPa")
-        assert pressure is not None and mu is not None  # given, or from the pedal; needs.check() passed
-        front, rear = _brake_force_from_pressure(needs, car, pressure, mu, notes)
+        assert pressure is not None and mu is not None  # given, or from the pedal; require() passed
+        front, rear = _brake_force_from_pressure(vehicle, pressure, mu, notes)
         brake_force = front + rear
         share = front / brake_force if brake_force > 0 else None
     if brake_force <= 0:

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 
 from vdyn.calculators.cornering import AxleTires
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.needs import Need, require
 from vdyn.physics.tires.brush import BrushTire
 from vdyn.physics.tires.slip import (
     cornering_stiffness_at_zero,
@@ -26,7 +26,7 @@ from vdyn.physics.tires.slip import (
     tire_forces,
 )
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
+from vdyn.vehicle import Vehicle
 
 DEFAULT_SLIP_ANGLES = np.radians(np.arange(0.0, 15.0 + 1e-9, 0.5))
 DEFAULT_SLIP_RATIOS = np.round(np.arange(-0.3, 0.3 + 1e-9, 0.02), 12)
@@ -54,23 +54,43 @@ SUMMARY_COLUMNS = [
 VEHICLE = Column("vehicle", "text")
 
 
+def _tires(v: Vehicle, options) -> AxleTires:
+    return AxleTires(v, options.get("axle") or "front")
+
+
+def _table(v: Vehicle, options) -> bool:
+    return _tires(v, options).model_name == "table"
+
+
+def _axle_is(axle: str):
+    return lambda v, options: (options.get("axle") or "front") == axle and options.get("loads") is None
+
+
+#: Of the chosen axle's tyres (the ``axle`` option): measured curves for a table, else a
+#: cornering stiffness; the road friction where the tyre has none of its own; the axle load
+#: (half of it is the static wheel load) where --loads is not given.
+NEEDS = (
+    Need("tires.curves", when=lambda v, o: _table(v, o) and not _tires(v, o).has_stiffness),
+    Need("tires.cornering_stiffness", when=lambda v, o: not _table(v, o) and not _tires(v, o).has_stiffness),
+    Need(
+        "road.mu",
+        when=lambda v, o: (t := _tires(v, o)).params["mu"] is None and not t.own_friction,
+        option="mu",
+    ),
+    *(Need(f"mass.{axle}_axle_load", when=_axle_is(axle)) for axle in ("front", "rear")),
+)
+
+
 class AxleTire:
     """One axle's tyre of one spec, with the values the command reports on."""
 
-    def __init__(self, loaded: LoadedSpec, axle: str, mu: float | None, loads):
-        needs = Needs(loaded, "tire")
-        vehicle = self.vehicle = needs.vehicle
-        tires = AxleTires(needs, axle)
+    def __init__(self, vehicle: Vehicle, axle: str, mu: float | None, loads):
+        require(vehicle, "tire", NEEDS, axle=axle, mu=mu, loads=loads)
+        self.vehicle = vehicle
+        tires = AxleTires(vehicle, axle)
         self.model_name = tires.model_name
-        if not tires.has_stiffness:
-            needs.report("tires.curves" if tires.model_name == "table" else "tires.cornering_stiffness")
         road_mu = mu if mu is not None else vehicle.road_mu
-        if tires.params["mu"] is None and road_mu is None and not tires.own_friction:
-            needs.get("road.mu")
         static = vehicle.axle(axle).static_load
-        if loads is None:
-            static = needs.get(f"mass.{axle}_axle_load")
-        needs.check()
         self.static_wheel_load = None if static is None else static / 2
         weight = vehicle.weight
         nominal = weight / 4 if weight is not None else (self.static_wheel_load or float(np.asarray(loads)[0]))
@@ -118,7 +138,7 @@ class AxleTire:
 
 
 def tire(
-    loaded: LoadedSpec,
+    vehicle: Vehicle,
     axle: str = "front",
     loads=None,
     slip_angles=None,
@@ -132,7 +152,7 @@ def tire(
     alphas = np.asarray(DEFAULT_SLIP_ANGLES if slip_angles is None else slip_angles, dtype=float)
     kappas = np.asarray(DEFAULT_SLIP_RATIOS if slip_ratios is None else slip_ratios, dtype=float)
     gamma = 0.0 if camber is None else float(camber)
-    main = AxleTire(loaded, axle, mu, loads)
+    main = AxleTire(vehicle, axle, mu, loads)
     if loads is None:
         wheel = main.static_wheel_load
         assert wheel is not None  # required when --loads is not given
@@ -141,11 +161,11 @@ def tire(
     else:
         load_list = [float(x) for x in loads]
         nominal = load_list[0]
-    specs = [(loaded, main)]
+    specs = [(vehicle, main)]
     if compare is not None:
         from vdyn.spec.loader import load_spec
 
-        other = load_spec(compare)
+        other = Vehicle.from_spec(load_spec(compare))
         specs.append((other, AxleTire(other, axle, mu, load_list)))
     notes = list(main.notes)
     for _, t in specs[1:]:
@@ -207,7 +227,7 @@ def tire(
     return Result(
         command="tire",
         vehicle=main.vehicle.name,
-        source=loaded.source,
+        source=vehicle.source,
         summary=summary,
         columns=columns,
         rows=out_rows,

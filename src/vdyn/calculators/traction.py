@@ -5,10 +5,14 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from vdyn.calculators.needs import Chassis, Needs
+from vdyn.calculators.needs import AXLE_LOADS, CG_HEIGHT, ROAD_MU, known, require
 from vdyn.physics import traction as phys
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
+from vdyn.vehicle import Vehicle
+
+#: The solid-axle open-differential rows need the driveline and roll data too: without them
+#: those rows are left empty with a note, so they are not in the table.
+NEEDS = (*AXLE_LOADS, CG_HEIGHT, ROAD_MU)
 
 CONFIGURATIONS = ("rwd-solid-open", "rwd-locked", "fwd-solid-open", "fwd-locked", "awd")
 
@@ -32,18 +36,17 @@ def own_configuration(d) -> str | None:
     return f"{prefix}-solid-open" if open_solid else f"{prefix}-locked"
 
 
-def traction(loaded: LoadedSpec, *, mu: float | None = None) -> Result:
+def traction(vehicle: Vehicle, *, mu: float | None = None) -> Result:
     """Gillespie eqs 2-23 … 2-26 for the five configurations; summary = the spec's own."""
-    needs = Needs(loaded, "traction")
-    car = Chassis(needs)
-    mu = needs.mu(mu)
-    needs.check()
-    vehicle = needs.vehicle
+    require(vehicle, "traction", NEEDS, mu=mu)
+    mu = vehicle.road_mu if mu is None else mu
+    weight, mass, h, L = vehicle.weight, vehicle.mass, vehicle.cg_height, vehicle.wheelbase
+    assert mu is not None and weight is not None and mass is not None and h is not None and L is not None
 
     # Only the solid-axle open-differential rows need the driveline and roll data.
     nf = vehicle.driveline.final_drive_ratio
     kf, kr = vehicle.front.roll_stiffness, vehicle.rear.roll_stiffness
-    radius = {axle: needs.tire(axle, "rolling_radius", optional=True) for axle in ("front", "rear")}
+    radius = {axle: vehicle.axle(axle).tire.rolling_radius for axle in ("front", "rear")}
     tracks = {"front": vehicle.front.track, "rear": vehicle.rear.track}
     fr = vehicle.aero.rolling_resistance_coefficient or 0.0
 
@@ -52,14 +55,14 @@ def traction(loaded: LoadedSpec, *, mu: float | None = None) -> Result:
     for config in CONFIGURATIONS:
         if config == "awd":
             force, load, grade = (
-                mu * car.weight,
-                car.weight,
-                phys.gradeability(1.0, car.cg_height, car.wheelbase, mu, rear=None, rolling_resistance=fr),
+                mu * weight,
+                weight,
+                phys.gradeability(1.0, h, L, mu, rear=None, rolling_resistance=fr),
             )
         else:
             rear = config.startswith("rwd")
             axle = "rear" if rear else "front"
-            static = car.rear_static if rear else car.front_static
+            static = known(vehicle.axle(axle).static_load)
             shift = 0.0
             if config.endswith("solid-open"):
                 absent = [
@@ -79,13 +82,9 @@ def traction(loaded: LoadedSpec, *, mu: float | None = None) -> Result:
                     continue
                 assert nf is not None and kf is not None and kr is not None  # none is absent
                 shift = phys.drive_torque_shift(radius[axle], nf, tracks[axle], kf if rear else kr, kf + kr)
-            force = phys.max_tractive_force(
-                car.weight, static, car.cg_height, car.wheelbase, mu, rear=rear, shift=shift
-            )
-            load = phys.dynamic_drive_axle_load(static, car.weight, car.cg_height, car.wheelbase, force, rear=rear)
-            grade = phys.gradeability(
-                static / car.weight, car.cg_height, car.wheelbase, mu, rear=rear, shift=shift, rolling_resistance=fr
-            )
+            force = phys.max_tractive_force(weight, static, h, L, mu, rear=rear, shift=shift)
+            load = phys.dynamic_drive_axle_load(static, weight, h, L, force, rear=rear)
+            grade = phys.gradeability(static / weight, h, L, mu, rear=rear, shift=shift, rolling_resistance=fr)
             if not math.isfinite(float(force)):
                 notes.append(f"{config}: the front axle lifts before the rear tyres reach their traction limit")
         f = finite_or_none(force)
@@ -93,7 +92,7 @@ def traction(loaded: LoadedSpec, *, mu: float | None = None) -> Result:
             [
                 config,
                 f,
-                None if f is None else f / car.mass,
+                None if f is None else f / mass,
                 finite_or_none(load) if f is not None else None,
                 finite_or_none(grade),
             ]

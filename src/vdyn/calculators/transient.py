@@ -13,15 +13,15 @@ import math
 
 import numpy as np
 
-from vdyn.calculators.cornering import CorneringSetup
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.cornering import STIFFNESS, CorneringSetup
+from vdyn.calculators.needs import AXLE_LOADS, Need, require
 from vdyn.calculators.understeer import NEUTRAL_TOLERANCE, budget
 from vdyn.physics import transient as phys
 from vdyn.physics import understeer as steady
 from vdyn.physics.loads import mass_of_weight
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
 from vdyn.units import display_size
+from vdyn.vehicle import Vehicle
 
 STEP_POINTS = 201
 #: --table frequency: 0.01 … 10 Hz, 20 points per decade
@@ -174,15 +174,17 @@ class Model:
         return np.abs(r), np.abs(r) / abs(rss), np.angle(r), np.abs(ay), np.angle(ay)
 
 
+NEEDS = (*AXLE_LOADS, STIFFNESS, Need("mass.yaw_inertia"))
+
+
 def transient(
-    loaded: LoadedSpec, *, speeds: list[float], speed: float, table: str, ay: float, side_force: float, cp: float | None
+    vehicle: Vehicle, *, speeds: list[float], speed: float, table: str, ay: float, side_force: float, cp: float | None
 ) -> Result:
     """The per-speed table (or the step / frequency table at ``speed``) and the summary; SI keywords,
     the registry's defaults in :data:`vdyn.commands.CALCULATORS`."""
-    needs = Needs(loaded, "transient")
-    setup = CorneringSetup(needs)
-    inertia = needs.get("mass.yaw_inertia")
-    needs.check()
+    require(vehicle, "transient", NEEDS)
+    setup = CorneringSetup(vehicle)
+    inertia = vehicle.yaw_inertia
     setup.require_positive_stiffness()
     v = np.asarray(speeds, dtype=float)
     v_ref, force = speed, side_force
@@ -191,14 +193,17 @@ def transient(
     d_front, d_rear = steady.axle_compliance(front), steady.axle_compliance(rear)
     k = d_front - d_rear
     k_class = 0.0 if abs(k) < NEUTRAL_TOLERANCE else k
-    car = setup.car
+    car = setup
     cp = cp if cp is not None else setup.vehicle.aero.center_of_pressure_ahead_of_cg
     if cp is None:
         notes.append("side-wind values are empty: they need aero.center_of_pressure_ahead_of_cg (or --cp)")
 
     model = None
     if d_front > 0 and d_rear > 0:
-        cf_axle, cr_axle = mass_of_weight(car.front_static) / d_front, mass_of_weight(car.rear_static) / d_rear
+        cf_axle, cr_axle = (
+            mass_of_weight(car.front_load) / d_front,
+            mass_of_weight(car.rear_load) / d_rear,
+        )
         model = Model(car.mass, inertia, car.a, car.b, cf_axle, cr_axle, cp)
     else:
         cf_axle = cr_axle = None

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from vdyn.calculators.cornering import CorneringSetup, tir_notes
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.cornering import STIFFNESS, CorneringSetup, tir_notes
+from vdyn.calculators.needs import AXLE_LOADS, require
 from vdyn.physics import understeer as phys
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
 from vdyn.units import display_size
+from vdyn.vehicle import Vehicle
+
+NEEDS = (*AXLE_LOADS, STIFFNESS)
 
 NEUTRAL_TOLERANCE = 1e-9 * display_size("gradient")  # |K| < 1e-9 deg/g is neutral
 
@@ -99,16 +101,16 @@ def budget(setup: CorneringSetup, ay_ref: float):
     return terms, front, rear, roll, cf, cr
 
 
-def understeer(loaded: LoadedSpec, *, radius: float, speeds: list[float], ay: float) -> Result:
-    needs = Needs(loaded, "understeer")
-    setup = CorneringSetup(needs)
-    needs.check()
+def understeer(vehicle: Vehicle, *, radius: float, speeds: list[float], ay: float) -> Result:
+    """Gillespie ch. 6 steady-state cornering: the understeer gradient and its budget."""
+    require(vehicle, "understeer", NEEDS)
+    setup = CorneringSetup(vehicle)
     setup.require_positive_stiffness()
     v = np.asarray(speeds, dtype=float)
     terms, front, rear, roll, cf, cr = budget(setup, ay)
     d_front, d_rear = phys.axle_compliance(front), phys.axle_compliance(rear)
     k = d_front - d_rear
-    car = setup.car
+    car = setup
     L = car.wheelbase
 
     if abs(k) < NEUTRAL_TOLERANCE:

@@ -31,6 +31,18 @@ class LoadedSpec:
     def name(self) -> str:
         return self.spec.name
 
+    @property
+    def checks(self) -> list:
+        """The spec's own ``[[checks]]``."""
+        return list(self.spec.checks)
+
+    def value(self, dotted: str) -> Any:
+        """The validated (SI) value at a dotted spec key, or None where the spec has none."""
+        node: Any = self.spec
+        for part in dotted.split("."):
+            node = getattr(node, part, None)
+        return node
+
 
 _stdin_cache: bytes | None = None
 #: Largest spec file read (a vehicle spec is a few kB).

@@ -35,8 +35,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from vdyn import G0
 from vdyn.errors import Problem, first_per_key
+from vdyn.units import mass_of_weight
 
 AXLES = ("front", "rear")
 STIFFNESS_KEYS = ("cornering_stiffness", "cornering_stiffness_table")
@@ -109,7 +109,7 @@ def yaw_inertia_problems(mass) -> list[Problem]:
                 "they agree (expected one of them)",
             )
         ]
-    m = (mass.front_axle_load + mass.rear_axle_load) / G0
+    m = mass_of_weight(mass.front_axle_load + mass.rear_axle_load)
     from_k = m * mass.yaw_radius_of_gyration**2
     if abs(from_k - mass.yaw_inertia) > YAW_INERTIA_AGREEMENT * mass.yaw_inertia:
         return [
@@ -223,7 +223,7 @@ def yaw_inertia(mass) -> float | None:
     if mass.yaw_inertia is not None:
         return mass.yaw_inertia
     if mass.yaw_radius_of_gyration is not None and None not in (mass.front_axle_load, mass.rear_axle_load):
-        return (mass.front_axle_load + mass.rear_axle_load) / G0 * mass.yaw_radius_of_gyration**2
+        return mass_of_weight(mass.front_axle_load + mass.rear_axle_load) * mass.yaw_radius_of_gyration**2
     return None
 
 
@@ -354,12 +354,12 @@ def ride_problems(spec) -> list[Problem]:
     for axle in AXLES:
         unsprung = getattr(spec.ride, f"{axle}_unsprung_mass")
         load = getattr(spec.mass, f"{axle}_axle_load")
-        if unsprung is not None and load is not None and 2 * unsprung >= load / G0:
+        if unsprung is not None and load is not None and 2 * unsprung >= mass_of_weight(load):
             problems.append(
                 Problem(
                     f"ride.{axle}_unsprung_mass",
                     f"two wheels' unsprung mass reaches the {axle} axle's mass, so nothing is sprung "
-                    f"(given {unsprung:g} kg per wheel, expected less than {load / G0 / 2:.6g} kg, "
+                    f"(given {unsprung:g} kg per wheel, expected less than {mass_of_weight(load) / 2:.6g} kg, "
                     f"half of mass.{axle}_axle_load / g)",
                 )
             )
