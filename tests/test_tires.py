@@ -120,7 +120,7 @@ def test_an_ambiguous_tyre_definition_is_an_input_error_naming_the_keys(model_li
 
 def test_the_magic_formula_nominal_load_is_one_value_for_the_car():
     # default W/4 on both axles: the same tyre follows the same mu(F_z) law front and rear
-    from vdyn.calculators.cornering import CorneringSetup
+    from vdyn.calculators.cornering import axle_tire
     from vdyn.vehicle import Vehicle
 
     text = spec_text(
@@ -129,16 +129,16 @@ def test_the_magic_formula_nominal_load_is_one_value_for_the_car():
         road={"mu": 1.0},
         tires={"model": '"magic-formula"', "cornering_stiffness": '"1200 N/deg"'},
     )
-    setup = CorneringSetup(Vehicle.from_spec(from_text(text)))
-    front, rear = setup.tire("front", 1.0), setup.tire("rear", 1.0)
+    car = Vehicle.from_spec(from_text(text))
+    front, rear = axle_tire(car, "front", 1.0), axle_tire(car, "rear", 1.0)
     assert front.nominal_load == rear.nominal_load == pytest.approx(15000 / 4)
     assert float(front.mu_at(3000.0)) == pytest.approx(float(rear.mu_at(3000.0)))
     assert float(front.mu_at(4500.0)) == pytest.approx(1.0 - 0.1 * 750 / 3750) and float(
         front.mu_at(3000.0)
     ) == pytest.approx(1.02)
     # an explicit tires.nominal_load wins, for both axles
-    setup = CorneringSetup(Vehicle.from_spec(from_text(text, ["tires.nominal_load=4000"])))
-    assert setup.tire("front", 1.0).nominal_load == setup.tire("rear", 1.0).nominal_load == 4000
+    car = Vehicle.from_spec(from_text(text, ["tires.nominal_load=4000"]))
+    assert axle_tire(car, "front", 1.0).nominal_load == axle_tire(car, "rear", 1.0).nominal_load == 4000
 
 
 def test_yaw_inertia_one_rule():

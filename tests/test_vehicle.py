@@ -39,7 +39,7 @@ def test_only_the_vehicle_reads_the_spec():
     # Vehicle.from_spec reads the validated spec (LoadedSpec.spec)
     src = ROOT / "src" / "vdyn"
     for path in sorted(src.rglob("*.py")):
-        if path.name == "vehicle.py" or path.parent.name == "spec":
+        if path.parent.name in ("vehicle", "spec"):
             continue
         tree = ast.parse(Path(path).read_text())
         reads = [

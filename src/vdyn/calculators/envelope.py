@@ -7,7 +7,14 @@ from typing import NoReturn
 
 import numpy as np
 
-from vdyn.calculators.cornering import STIFFNESS, AxleTires, CorneringSetup, tir_notes
+from vdyn.calculators.cornering import (
+    STIFFNESS,
+    axle_tire,
+    require_positive_stiffness,
+    road_mu_needed,
+    roll_notes,
+    tir_notes,
+)
 from vdyn.calculators.needs import AXLE_LOADS, Need, known, require
 from vdyn.physics import envelope as phys
 from vdyn.physics.aero import air_drag_factor, drive_front_share
@@ -41,14 +48,6 @@ STEER_COLUMNS = [
 ]
 
 
-def _road_mu_needed(vehicle: Vehicle, options) -> bool:
-    """Some axle's tyres take their friction from the road: no tyre mu, no own friction law."""
-    return any(
-        (tires := AxleTires(vehicle, axle)).params["mu"] is None and not tires.own_friction
-        for axle in ("front", "rear")
-    )
-
-
 NEEDS = (
     *AXLE_LOADS,
     Need("mass.cg_height"),
@@ -57,73 +56,62 @@ NEEDS = (
     Need("brakes.proportioning"),
     Need("mass.yaw_inertia"),
     STIFFNESS,
-    Need("road.mu", when=_road_mu_needed, option="mu"),
+    Need("road.mu", when=road_mu_needed, option="mu"),
 )
 
 
 def build_car(vehicle: Vehicle, mu: float | None) -> tuple[phys.Car, list[str]]:
     """The quasi-steady model's inputs (:class:`vdyn.physics.envelope.Car`) and the notes."""
     require(vehicle, "combined-braking-envelope", NEEDS, mu=mu)
-    setup = CorneringSetup(vehicle)
-    share = vehicle.brakes.proportioning
-    assert share is not None
+    share = known(vehicle.brakes.proportioning)
     road_mu = mu if mu is not None else vehicle.road_mu
-    setup.require_positive_stiffness()
-    if setup.transfer_model() is None:
-        s = setup.suspension
-        if (
-            s.front_roll_stiffness is not None
-            and s.rear_roll_stiffness is not None
-            and s.lateral_transfer_front_share is None
-        ):
+    require_positive_stiffness(vehicle)
+    v = vehicle
+    if v.transfer_model is None:
+        kf, kr = v.front.roll_stiffness, v.rear.roll_stiffness
+        if kf is not None and kr is not None and v.lateral_transfer_front_share is None:
             from vdyn.errors import InputError, Problem
 
-            limit = setup.weight * (setup.h1 or 0.0)
+            limit = known(v.weight) * (v.h1 or 0.0)
             raise InputError(
-                vehicle.source,
+                v.source,
                 [
                     Problem(
                         "suspension.front_roll_stiffness",
                         f"roll stiffness too low for a steady roll angle (given K_phi_f + K_phi_r = "
-                        f"{s.front_roll_stiffness + s.rear_roll_stiffness:.6g} N*m/rad, expected more than W*h1 = "
-                        f"{limit:.6g} N*m/rad)",
+                        f"{kf + kr:.6g} N*m/rad, expected more than W*h1 = {limit:.6g} N*m/rad)",
                     )
                 ],
             )
         raise_missing(
-            vehicle,
+            v,
             "suspension.lateral_transfer_front_share",
             "both roll stiffnesses or suspension.lateral_transfer_front_share",
         )
     if share.kind != "fixed":
-        raise_missing(
-            vehicle, "brakes.proportioning", '{ kind = "fixed", front_share = ... } (a valve has no single ratio)'
-        )
-    front_share = known(share.front_share)
-    car = setup
-    inertia = setup.yaw_inertia
-    assert inertia is not None and vehicle.cg_height is not None  # require() refused them missing
-    drive_front = drive_front_share(vehicle.driveline.driven or "rear", car.front_load, car.weight)
-    aero = vehicle.aero
+        raise_missing(v, "brakes.proportioning", '{ kind = "fixed", front_share = ... } (a valve has no single ratio)')
+    weight = known(v.weight)
+    drive_front = drive_front_share(v.driveline.driven or "rear", known(v.front.static_load), weight)
+    aero = v.aero
     aero_factor = air_drag_factor(aero.air_density, aero.drag_coefficient, aero.frontal_area)
-    notes = list(setup.notes)
-    if vehicle.driveline.driven is None:
+    notes = roll_notes(v)
+    if v.driveline.driven is None:
         notes.append("driveline.driven not given: a drive force, when needed, goes to the rear axle")
     if aero.drag_coefficient is None or aero.frontal_area is None:
         notes.append("no aerodynamic drag: aero.drag_coefficient and aero.frontal_area not both given")
     return phys.Car(
-        weight=car.weight,
-        a=car.a,
-        b=car.b,
-        cg_height=vehicle.cg_height,
-        yaw_inertia=inertia,
-        front=setup.tire("front", road_mu),
-        rear=setup.tire("rear", road_mu),
-        front_share=front_share,
+        weight=weight,
+        a=known(v.a),
+        b=known(v.b),
+        cg_height=known(v.cg_height),
+        yaw_inertia=known(v.yaw_inertia),
+        front=axle_tire(v, "front", road_mu),
+        rear=axle_tire(v, "rear", road_mu),
+        front_share=known(share.front_share),
         drive_front_share=drive_front,
         aero=aero_factor,
         rolling=aero.rolling_resistance_coefficient or 0.0,
-        transfer=setup.lateral_transfer,
+        transfer=v.lateral_transfer,
     ), notes
 
 

@@ -6,9 +6,8 @@ import math
 
 import numpy as np
 
-from vdyn.calculators.cornering import AxleTires, CorneringSetup, tir_notes
-from vdyn.calculators.envelope import _road_mu_needed
-from vdyn.calculators.needs import AXLE_LOADS, Need, require
+from vdyn.calculators.cornering import axle_tire, require_positive_stiffness, road_mu_needed, roll_notes, tir_notes
+from vdyn.calculators.needs import AXLE_LOADS, Need, known, require
 from vdyn.physics import handling as phys
 from vdyn.physics.aero import air_drag_factor, drive_front_share
 from vdyn.physics.psi_alpha import BOTH_AXLES_TOLERANCE, PsiAlphaCar, PsiAxle, radius_of_gyration
@@ -39,7 +38,7 @@ def _axle_tires_give(vehicle: Vehicle, table: bool) -> bool:
     measured curves for a table, else a cornering stiffness from any source."""
     out = True
     for axle in ("front", "rear"):
-        tires = AxleTires(vehicle, axle)
+        tires = vehicle.axle(axle).tires
         if (tires.model_name == "table") == table:
             out = out and (bool(tires.params["curves"]) if table else tires.has_stiffness)
     return out
@@ -49,7 +48,7 @@ NEEDS = (
     *AXLE_LOADS,
     Need("tires.curves", present=lambda v: _axle_tires_give(v, table=True)),
     Need("tires.cornering_stiffness", present=lambda v: _axle_tires_give(v, table=False)),
-    Need("road.mu", when=_road_mu_needed, option="mu"),
+    Need("road.mu", when=road_mu_needed, option="mu"),
 )
 
 
@@ -62,49 +61,46 @@ def handling_model(
     if radius is None and speed is None:
         radius = DEFAULT_RADIUS
     require(vehicle, "handling-diagram", NEEDS, mu=mu)
-    setup = CorneringSetup(vehicle)
     road_mu = mu if mu is not None else vehicle.road_mu
-    setup.require_positive_stiffness()
-    car = setup
-    s = setup.suspension
-    roll = setup.roll_gradient() or 0.0
-    driven = vehicle.driveline.driven
-    drive_front = drive_front_share(driven, car.front_load, car.weight)
-    trail, ks = setup.front.pneumatic_trail, setup.steering_stiffness
+    require_positive_stiffness(vehicle)
+    v = vehicle
+    weight = known(v.weight)
+    roll = v.roll_gradient or 0.0
+    driven = v.driveline.driven
+    drive_front = drive_front_share(driven, known(v.front.static_load), weight)
+    trail, ks = v.front.tires.pneumatic_trail, v.steering_stiffness
     aligning = trail / ks if (trail and ks) else 0.0
     axles = {}
-    for axle, index, load, share in (
-        ("front", 0, setup.front_load, drive_front),
-        ("rear", 1, setup.rear_load, 1.0 - drive_front),
-    ):
+    for axle, index, share in (("front", 0, drive_front), ("rear", 1, 1.0 - drive_front)):
+        a = v.axle(axle)
         axles[axle] = PsiAxle(
             front=axle == "front",
-            static_load=load,
-            tire=setup.tire(axle, road_mu),
-            transfer=lambda ay, index=index: setup.lateral_transfer(ay)[index],
-            weight=car.weight,
-            cg_height=setup.cg_height,
-            wheelbase=car.wheelbase,
+            static_load=known(a.static_load),
+            tire=axle_tire(v, axle, road_mu),
+            transfer=lambda ay, index=index: v.lateral_transfer(ay)[index],
+            weight=weight,
+            cg_height=v.cg_height,
+            wheelbase=known(v.wheelbase),
             roll_gradient=roll,
-            camber_per_roll=getattr(s, f"{axle}_camber_per_roll"),
-            roll_steer=getattr(s, f"{axle}_roll_steer"),
-            compliance=getattr(s, f"{axle}_compliance_steer") + (aligning if axle == "front" else 0.0),
+            camber_per_roll=a.camber_per_roll,
+            roll_steer=a.roll_steer,
+            compliance=a.compliance_steer + (aligning if axle == "front" else 0.0),
             drive_share=share,
         )
     model = PsiAlphaCar(
         axles["front"],
         axles["rear"],
-        car.a,
-        car.b,
-        radius_of_gyration(setup.yaw_inertia, car.mass),
+        known(v.a),
+        known(v.b),
+        radius_of_gyration(v.yaw_inertia, known(v.mass)),
         radius=radius,
         speed=speed,
     )
-    notes = setup.notes
+    notes = roll_notes(v)
     if drive and driven is not None:
         aero = vehicle.aero
         model.solve_drive(
-            car.weight,
+            weight,
             drive_front,
             air_drag_factor(aero.air_density, aero.drag_coefficient, aero.frontal_area),
             aero.rolling_resistance_coefficient or 0.0,
@@ -113,7 +109,7 @@ def handling_model(
             "includes the steady-state drive force on the driven axle (LR 314 §3.4.5); "
             "--no-drive gives the classic diagram"
         )
-        if setup.cg_height is None:
+        if v.cg_height is None:
             notes.append("no mass.cg_height: the drive force's longitudinal load transfer is left out")
     return model, notes
 

@@ -13,7 +13,7 @@ import math
 
 import numpy as np
 
-from vdyn.calculators.cornering import CorneringSetup
+from vdyn.calculators.cornering import roll_notes
 from vdyn.calculators.needs import Need, known, require
 from vdyn.errors import InputError, OptionError, Problem
 from vdyn.physics import steering as phys
@@ -78,8 +78,7 @@ def _wheel_loads(vehicle: Vehicle, wheel_loads, ay: float, notes: list[str]):
     assert wf is not None  # require() passed
     if ay == 0.0:
         return wf / 2, wf / 2
-    setup = CorneringSetup(vehicle)
-    if setup.transfer_model() is None:
+    if vehicle.transfer_model is None:
         raise InputError(
             vehicle.source,
             [
@@ -90,9 +89,8 @@ def _wheel_loads(vehicle: Vehicle, wheel_loads, ay: float, notes: list[str]):
                 )
             ],
         )
-    notes.extend(setup.notes)
-    wf = setup.front_load
-    transfer = float(setup.lateral_transfer(abs(ay))[0])
+    notes.extend(roll_notes(vehicle))
+    transfer = float(vehicle.lateral_transfer(abs(ay))[0])
     if transfer > wf / 2:
         notes.append("the inner front wheel lifts at --ay: its load is 0, the outer one carries the axle")
         transfer = wf / 2

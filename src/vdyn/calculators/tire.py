@@ -17,7 +17,6 @@ from typing import Any
 
 import numpy as np
 
-from vdyn.calculators.cornering import AxleTires
 from vdyn.calculators.needs import Need, require
 from vdyn.physics.tires.brush import BrushTire
 from vdyn.physics.tires.slip import (
@@ -27,6 +26,7 @@ from vdyn.physics.tires.slip import (
 )
 from vdyn.result import Column, Result, finite_or_none
 from vdyn.vehicle import Vehicle
+from vdyn.vehicle.tires import AxleTires
 
 DEFAULT_SLIP_ANGLES = np.radians(np.arange(0.0, 15.0 + 1e-9, 0.5))
 DEFAULT_SLIP_RATIOS = np.round(np.arange(-0.3, 0.3 + 1e-9, 0.02), 12)
@@ -55,7 +55,7 @@ VEHICLE = Column("vehicle", "text")
 
 
 def _tires(v: Vehicle, options) -> AxleTires:
-    return AxleTires(v, options.get("axle") or "front")
+    return v.axle(options.get("axle") or "front").tires
 
 
 def _table(v: Vehicle, options) -> bool:
@@ -87,7 +87,7 @@ class AxleTire:
     def __init__(self, vehicle: Vehicle, axle: str, mu: float | None, loads):
         require(vehicle, "tire", NEEDS, axle=axle, mu=mu, loads=loads)
         self.vehicle = vehicle
-        tires = AxleTires(vehicle, axle)
+        tires = vehicle.axle(axle).tires
         self.model_name = tires.model_name
         road_mu = mu if mu is not None else vehicle.road_mu
         static = vehicle.axle(axle).static_load

@@ -13,8 +13,8 @@ import math
 
 import numpy as np
 
-from vdyn.calculators.cornering import STIFFNESS, CorneringSetup
-from vdyn.calculators.needs import AXLE_LOADS, Need, require
+from vdyn.calculators.cornering import STIFFNESS, require_positive_stiffness
+from vdyn.calculators.needs import AXLE_LOADS, Need, known, require
 from vdyn.calculators.understeer import NEUTRAL_TOLERANCE, budget
 from vdyn.physics import transient as phys
 from vdyn.physics import understeer as steady
@@ -183,28 +183,27 @@ def transient(
     """The per-speed table (or the step / frequency table at ``speed``) and the summary; SI keywords,
     the registry's defaults in :data:`vdyn.commands.CALCULATORS`."""
     require(vehicle, "transient", NEEDS)
-    setup = CorneringSetup(vehicle)
-    inertia = vehicle.yaw_inertia
-    setup.require_positive_stiffness()
+    inertia = known(vehicle.yaw_inertia)
+    require_positive_stiffness(vehicle)
     v = np.asarray(speeds, dtype=float)
     v_ref, force = speed, side_force
-    notes = setup.notes
-    _terms, front, rear, _roll, _cf, _cr = budget(setup, ay)
+    notes: list[str] = []
+    _terms, front, rear, _roll, _cf, _cr = budget(vehicle, ay, notes)
     d_front, d_rear = steady.axle_compliance(front), steady.axle_compliance(rear)
     k = d_front - d_rear
     k_class = 0.0 if abs(k) < NEUTRAL_TOLERANCE else k
-    car = setup
-    cp = cp if cp is not None else setup.vehicle.aero.center_of_pressure_ahead_of_cg
+    cp = cp if cp is not None else vehicle.aero.center_of_pressure_ahead_of_cg
+    mass, a, b, wheelbase = known(vehicle.mass), known(vehicle.a), known(vehicle.b), known(vehicle.wheelbase)
     if cp is None:
         notes.append("side-wind values are empty: they need aero.center_of_pressure_ahead_of_cg (or --cp)")
 
     model = None
     if d_front > 0 and d_rear > 0:
         cf_axle, cr_axle = (
-            mass_of_weight(car.front_load) / d_front,
-            mass_of_weight(car.rear_load) / d_rear,
+            mass_of_weight(known(vehicle.front.static_load)) / d_front,
+            mass_of_weight(known(vehicle.rear.static_load)) / d_rear,
         )
-        model = Model(car.mass, inertia, car.a, car.b, cf_axle, cr_axle, cp)
+        model = Model(mass, inertia, a, b, cf_axle, cr_axle, cp)
     else:
         cf_axle = cr_axle = None
         notes.append(
@@ -212,7 +211,7 @@ def transient(
             "positive, so it has no effective cornering stiffness; every value is empty"
         )
 
-    v_crit = steady.critical_speed(car.wheelbase, k_class)
+    v_crit = steady.critical_speed(wheelbase, k_class)
     names = [c.name for c in SPEED_COLUMNS[1:]]
     if model is not None:
         both = model.metrics(np.append(v, v_ref), force)  # the rows and the reference speed in one pass
@@ -239,7 +238,7 @@ def transient(
     summary = [
         (Column("reference_speed", "speed"), v_ref),
         (Column("understeer_gradient", "gradient"), k),
-        (Column("characteristic_speed", "speed"), steady.characteristic_speed(car.wheelbase, k_class)),
+        (Column("characteristic_speed", "speed"), steady.characteristic_speed(wheelbase, k_class)),
         (Column("critical_speed", "speed"), v_crit),
         (Column("front_axle_cornering_stiffness", "cornering_stiffness"), cf_axle),
         (Column("rear_axle_cornering_stiffness", "cornering_stiffness"), cr_axle),
@@ -286,6 +285,4 @@ def transient(
             ]
             for i, f in enumerate(FREQUENCIES)
         ]
-    return Result(
-        "transient", setup.vehicle.name, setup.vehicle.source, summary, columns, rows, notes, plot_data=plot_data
-    )
+    return Result("transient", vehicle.name, vehicle.source, summary, columns, rows, notes, plot_data=plot_data)

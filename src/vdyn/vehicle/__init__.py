@@ -10,13 +10,19 @@ are :mod:`vdyn.spec.rules`, applied here.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
-from typing import Any
+from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from vdyn.physics import loads
 from vdyn.physics.loads import cg_to_front_axle, cg_to_rear_axle, mass_of_weight
-from vdyn.spec.rules import axle_tire_model, axle_tire_value, yaw_inertia
+from vdyn.spec.rules import axle_tire_model, axle_tire_value, lateral_transfer_model, yaw_inertia
+
+if TYPE_CHECKING:
+    from vdyn.vehicle.tires import AxleTires
 
 TIRE_FIELDS: tuple[str, ...] = (
     "rolling_radius",
@@ -76,6 +82,13 @@ class AxleData:
     camber_per_roll: float
     compliance_steer: float
     tire: TireData
+
+    @cached_property
+    def tires(self) -> AxleTires:
+        """This axle's tyres as one object with their force model (built once, when first asked)."""
+        from vdyn.vehicle.tires import AxleTires
+
+        return AxleTires(self.tire, self.static_load)
 
 
 @dataclass(frozen=True)
@@ -338,6 +351,67 @@ class Vehicle:
 
     def axle(self, name: str) -> AxleData:
         return self.front if name == "front" else self.rear
+
+    # -- roll and lateral load transfer (Gillespie ch. 6 / 8; see vdyn.physics.loads) -------
+    @property
+    def h1(self) -> float | None:
+        """CG height above the roll axis (m), where h and L are known."""
+        if self.cg_height is None or self.a is None:
+            return None
+        axis = loads.roll_axis_height_at_cg(
+            self.front.roll_center_height, self.rear.roll_center_height, self.a, self.wheelbase
+        )
+        return self.cg_height - axis
+
+    @cached_property
+    def roll_gradient(self) -> float | None:
+        """dφ/da_y (rad per m/s²) = W·h1/(g (Kφ_f + Kφ_r − W·h1)), or None: without mass.cg_height
+        and both roll stiffnesses, or where they give no steady roll (:attr:`roll_unsteady`)."""
+        kf, kr, h1, w = self.front.roll_stiffness, self.rear.roll_stiffness, self.h1, self.weight
+        if kf is None or kr is None or h1 is None or w is None:
+            return None
+        g = float(loads.roll_gradient(w, h1, kf, kr))
+        return g if math.isfinite(g) else None
+
+    @property
+    def roll_unsteady(self) -> bool:
+        """The roll data are all given, but the roll stiffness is less than W·h1: no steady roll."""
+        given = None not in (self.front.roll_stiffness, self.rear.roll_stiffness, self.h1, self.weight)
+        return given and self.roll_gradient is None
+
+    @cached_property
+    def transfer_model(self) -> str | None:
+        """How lateral load transfer is known: 'roll', 'share' or None (the one rule,
+        :func:`vdyn.spec.rules.lateral_transfer_model`)."""
+        given = self.front.roll_stiffness is not None and self.rear.roll_stiffness is not None
+        steady = given and None not in (self.front.track, self.rear.track) and self.roll_gradient is not None
+        return lateral_transfer_model(
+            self.cg_height, self.front.track, self.rear.track, given, steady, self.lateral_transfer_front_share
+        )
+
+    def lateral_transfer(self, ay):
+        """Per-wheel lateral load transfer (front, rear) in N at lateral acceleration ``ay`` (m/s²):
+        by the roll model, by the front share, or none (:attr:`transfer_model`)."""
+        model = self.transfer_model
+        if model == "roll":
+            return loads.lateral_transfer_roll(
+                ay,
+                self.front.static_load,
+                self.rear.static_load,
+                self.front.track,
+                self.rear.track,
+                self.front.roll_center_height,
+                self.rear.roll_center_height,
+                self.roll_gradient,
+                self.front.roll_stiffness,
+                self.rear.roll_stiffness,
+            )
+        if model == "share":
+            return loads.lateral_transfer_share(
+                ay, self.weight, self.cg_height, self.front.track, self.rear.track, self.lateral_transfer_front_share
+            )
+        zero = np.zeros_like(np.asarray(ay, dtype=float))
+        return zero, zero
 
     def value(self, key: str) -> Any:
         """The value of a dotted spec key (see :data:`SPEC_KEYS`); ``tires.<name>`` of an
