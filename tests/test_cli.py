@@ -345,3 +345,13 @@ def test_every_calculator_on_every_bundled_vehicle(command):
                 or "a valve has no single front share" in proc.stderr
                 or "missing" in proc.stderr
             ), (command, path, proc.stderr)
+
+
+def test_option_errors_carry_the_plain_name_and_the_cli_writes_the_flag():
+    from vdyn.commands import parse_options
+    from vdyn.errors import OptionError
+
+    with pytest.raises(OptionError) as exc:
+        parse_options("understeer", {"radius": "-5 m"})
+    assert exc.value.option == "radius" and exc.value.problems[0].key == "radius"
+    assert exc.value.lines[0].startswith("vdyn: --radius: ")

@@ -111,8 +111,7 @@ def evaluate(loaded: LoadedSpec, checks: list[tuple[int, Check]], evaluator: Eva
         except InputError as exc:
             if exc.source == "vdyn":  # a bad option value of this check
                 problems += [
-                    Problem(f"checks[{i}].options.{p.key.lstrip('-').removeprefix('options.')}", p.message)
-                    for p in exc.problems
+                    Problem(f"checks[{i}].options.{p.key.removeprefix('options.')}", p.message) for p in exc.problems
                 ]
                 continue
             raise

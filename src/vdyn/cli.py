@@ -113,16 +113,16 @@ def _check_sweeps(sweeps: list[str], overrides: list[str], options: dict[str, An
     seen: set[str] = set()
     for key, text in zip(keys, sweeps, strict=True):
         if key in seen:
-            raise OptionError("--sweep", f"{key} is swept twice (given {given(text)}, expected one --sweep per key)")
+            raise OptionError("sweep", f"{key} is swept twice (given {given(text)}, expected one --sweep per key)")
         seen.add(key)
         if any(key == k or key.startswith(k + ".") or k.startswith(key + ".") for k in set_keys):
             raise OptionError(
-                "--sweep",
+                "sweep",
                 f"{key} is also given by --set (given {given(text)}, expected either --set or --sweep for a key)",
             )
         if key == "road.mu" and options.get("mu") is not None:
             raise OptionError(
-                "--sweep",
+                "sweep",
                 f"road.mu is overridden by --mu (given {given(text)} and --mu {options['mu']}, "
                 "expected --sweep road.mu=... without --mu)",
             )
@@ -134,12 +134,12 @@ def _check_plot(plot: str) -> None:
     import os
 
     if os.path.splitext(plot)[1].lower() not in (".png", ".svg"):
-        raise OptionError("--plot", f"unsupported file type (given {given(plot)}, expected a .png or .svg file)")
+        raise OptionError("plot", f"unsupported file type (given {given(plot)}, expected a .png or .svg file)")
     if importlib.util.find_spec("matplotlib") is None:
-        raise OptionError("--plot", "needs matplotlib (install the plot extra: pip install 'vdyn[plot]')")
+        raise OptionError("plot", "needs matplotlib (install the plot extra: pip install 'vdyn[plot]')")
     folder = os.path.dirname(os.path.abspath(plot))
     if not (os.path.isdir(folder) and os.access(folder, os.W_OK)) or os.path.isdir(plot):
-        raise OptionError("--plot", f"cannot write {plot} (expected a file in an existing, writable folder)")
+        raise OptionError("plot", f"cannot write {plot} (expected a file in an existing, writable folder)")
 
 
 def run(
@@ -387,12 +387,10 @@ def snapshot(
     try:
         tolerance = float(rel_tolerance)
     except ValueError:
-        raise OptionError(
-            "--rel-tolerance", f"not a number (given {given(rel_tolerance)}, expected e.g. 1e-6)"
-        ) from None
+        raise OptionError("rel-tolerance", f"not a number (given {given(rel_tolerance)}, expected e.g. 1e-6)") from None
     if not (math.isfinite(tolerance) and tolerance >= 0):
         raise OptionError(
-            "--rel-tolerance", f"out of range (given {given(rel_tolerance)}, expected a finite number >= 0)"
+            "rel-tolerance", f"out of range (given {given(rel_tolerance)}, expected a finite number >= 0)"
         )
     sys.stdout.write(snapshot_toml(specs, overrides or [], tolerance, commands))
 

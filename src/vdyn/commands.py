@@ -607,7 +607,7 @@ def parse_options(command: str, raw: dict[str, Any]) -> dict[str, Any]:
         if value is None:
             out[option.keyword or name] = None
             continue
-        flag = f"--{name}"
+        flag = name
         if isinstance(value, bool) != (option.kind == "flag"):
             expected = "true or false" if option.kind == "flag" else f"a {option.kind}"
             raise OptionError(flag, f"not {expected} (given {given(value)})")

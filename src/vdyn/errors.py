@@ -40,10 +40,22 @@ class InputError(Exception):
 
 
 class OptionError(InputError):
-    """A bad command-line option value."""
+    """A bad option value. It carries the option's plain name (``radius``; a check's unknown
+    option as ``options.NAME``); :attr:`lines`, what the CLI prints, writes it as the
+    command-line flag (``--radius``), and ``check`` as ``checks[i].options.radius``."""
 
     def __init__(self, option: str, message: str):
-        super().__init__("vdyn", [Problem(option, message)])
+        self.option = option.removeprefix("--")
+        super().__init__("vdyn", [Problem(self.option, message)])
+
+    @staticmethod
+    def flag(name: str) -> str:
+        """The command-line form of an option name."""
+        return name if name.startswith("options.") or not name else f"--{name}"
+
+    @property
+    def lines(self) -> list[str]:
+        return [Problem(self.flag(p.key), p.message).line(self.source) for p in self.problems]
 
 
 #: longest input value quoted in a message

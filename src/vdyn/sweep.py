@@ -19,9 +19,7 @@ def parse_sweep(text: str) -> tuple[str, list[object]]:
     """
     m = _SWEEP.match(text.strip())
     if not m:
-        raise OptionError(
-            "--sweep", f"not KEY=START:STOP:STEP (given {given(text)}, expected e.g. road.mu=0.3:0.9:0.1)"
-        )
+        raise OptionError("sweep", f"not KEY=START:STOP:STEP (given {given(text)}, expected e.g. road.mu=0.3:0.9:0.1)")
     from vdyn.options import parse_range
 
     numbers = parse_range(m["nums"], "dimensionless", "--sweep")
@@ -38,7 +36,7 @@ def combinations(sweeps: list[str]) -> list[list[tuple[str, object]]]:
     for axis in axes:
         total *= len(axis)
     if total > MAX_COMBINATIONS:
-        raise OptionError("--sweep", f"too many combinations ({total}, expected at most {MAX_COMBINATIONS})")
+        raise OptionError("sweep", f"too many combinations ({total}, expected at most {MAX_COMBINATIONS})")
     return [list(combo) for combo in itertools.product(*axes)]
 
 

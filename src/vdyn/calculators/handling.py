@@ -127,7 +127,7 @@ def handling_diagram(
     if radius is not None and speed is not None:
         from vdyn.errors import OptionError
 
-        raise OptionError("--speed", "give --radius or --speed, not both")
+        raise OptionError("speed", "give --radius or --speed, not both")
     if radius is None and speed is None:
         radius = DEFAULT_RADIUS
     model, notes = handling_model(vehicle, mu, drive=drive, radius=radius, speed=speed)

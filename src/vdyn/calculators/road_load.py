@@ -228,7 +228,7 @@ def road_load(
     model = RoadLoadModel(vehicle)
     if coast_to >= speed:
         raise OptionError(
-            "--coast-to", f"not below --speed (given {kph(coast_to):g} km/h, expected less than {kph(speed):g} km/h)"
+            "coast-to", f"not below --speed (given {kph(coast_to):g} km/h, expected less than {kph(speed):g} km/h)"
         )
 
     def loads(v):

@@ -107,7 +107,7 @@ def steering_torque(
     ay: float | None = None,
 ) -> Result:
     if wheel_loads is not None and len(wheel_loads) != 2:
-        raise OptionError("--wheel-loads", f"not two loads (given {len(wheel_loads)} values, expected LEFT,RIGHT)")
+        raise OptionError("wheel-loads", f"not two loads (given {len(wheel_loads)} values, expected LEFT,RIGHT)")
     ay = float(ay or 0.0)
     require(vehicle, "steering-torque", NEEDS, wheel_loads=wheel_loads, ay=ay)
     g = vehicle.steering_geometry

@@ -137,7 +137,7 @@ def stopping(
     ]
     if len(given) != 1:
         raise OptionError(
-            given[1] if given else "--decel",
+            given[1] if given else "decel",
             f"{'more than one brake input given' if given else 'no brake input given'} "
             "(expected exactly one of --decel, --pressure, --pedal-force)",
         )

@@ -13,7 +13,7 @@ def pyplot():
     try:
         import matplotlib
     except ImportError:
-        raise OptionError("--plot", "needs matplotlib (install the plot extra: pip install 'vdyn[plot]')") from None
+        raise OptionError("plot", "needs matplotlib (install the plot extra: pip install 'vdyn[plot]')") from None
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
@@ -42,7 +42,7 @@ def axis_label(result: Result, name: str, units: str) -> str:
 def write_plot(results: list[Result], path: str, units: str) -> None:
     ext = os.path.splitext(path)[1].lower()
     if ext not in (".png", ".svg"):
-        raise OptionError("--plot", f"unsupported file type (given {path!r}, expected a .png or .svg file)")
+        raise OptionError("plot", f"unsupported file type (given {path!r}, expected a .png or .svg file)")
     command = results[0].command
     if command == "understeer":
         from vdyn.plots.understeer import figure
@@ -67,12 +67,12 @@ def write_plot(results: list[Result], path: str, units: str) -> None:
     elif command == "transient":  # ---- transient ----
         from vdyn.plots.transient import figure
     else:
-        raise OptionError("--plot", f"{command} has no figure")
+        raise OptionError("plot", f"{command} has no figure")
     plt = pyplot()
     fig = figure(plt, results, units)
     try:
         fig.savefig(path, dpi=120)
     except OSError as exc:
-        raise OptionError("--plot", f"cannot write {path} ({exc.strerror or exc})") from None
+        raise OptionError("plot", f"cannot write {path} ({exc.strerror or exc})") from None
     finally:
         plt.close(fig)

@@ -150,7 +150,7 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     key, sep, raw = text.partition("=")
     key = key.strip()
     if not sep or not key or not all(re.fullmatch(r"[A-Za-z0-9_-]+", part) for part in key.split(".")):
-        raise OptionError("--set", f"not KEY=VALUE (given {given(text)}, expected e.g. road.mu=0.8)")
+        raise OptionError("set", f"not KEY=VALUE (given {given(text)}, expected e.g. road.mu=0.8)")
     raw = raw.strip()
     try:
         value = tomllib.loads(f"v = {raw}")["v"]
@@ -158,7 +158,7 @@ def parse_override(text: str) -> tuple[list[str], Any]:
         value = raw
     if _depth(value) > MAX_DEPTH:
         raise OptionError(
-            "--set", f"{key}: " + f"nested too deeply (expected at most {MAX_DEPTH} levels of tables and arrays)"
+            "set", f"{key}: " + f"nested too deeply (expected at most {MAX_DEPTH} levels of tables and arrays)"
         )
     return key.split("."), value
 

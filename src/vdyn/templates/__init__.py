@@ -11,5 +11,5 @@ NAMES = ("sedan", "fwd-hatch", "rwd-sports")
 
 def template_text(name: str) -> str:
     if name not in NAMES:
-        raise OptionError("--template", f"unknown template {name!r} (expected one of {', '.join(NAMES)})")
+        raise OptionError("template", f"unknown template {name!r} (expected one of {', '.join(NAMES)})")
     return resources.files(__package__).joinpath(f"{name}.toml").read_text(encoding="utf-8")
