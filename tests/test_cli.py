@@ -12,6 +12,7 @@ import pytest
 
 from conftest import LBF, VEHICLES, vdyn, vdyn_fast
 from vdyn.commands import CALCULATORS
+from vdyn.spec.loader import load_spec
 
 RWD = "vehicles/gillespie-rwd-sedan.toml"
 FWD = "vehicles/bma4723-fwd-car.toml"
@@ -327,24 +328,42 @@ REQUIRED = {"stopping": ("--decel", "0.5"), "combined-braking-envelope": ("--dec
 
 
 @pytest.mark.parametrize("command", sorted(CALCULATORS))
-def test_every_calculator_on_every_bundled_vehicle(command):
+def test_every_calculator_on_every_bundled_vehicle(command, tmp_path):
     """Each bundled vehicle (so every tyre model) either runs (valid JSON, no NaN) or names
     what the command lacks."""
     import glob
+    import importlib
 
-    for path in sorted(glob.glob(str(VEHICLES / "*.toml"))):
+    from vdyn.calculators.needs import missing
+    from vdyn.commands import parse_options
+    from vdyn.vehicle import Vehicle
+
+    module = {"handling-diagram": "handling", "combined-braking-envelope": "envelope"}.get(command, command)
+    needs = importlib.import_module(f"vdyn.calculators.{module.replace('-', '_')}").NEEDS
+    options = dict(zip(REQUIRED.get(command, ())[::2], REQUIRED.get(command, ())[1::2], strict=True))
+    kwargs = parse_options(command, {k.removeprefix("--"): v for k, v in options.items()})
+    from vdyn.templates import template_text
+
+    sedan = tmp_path / "template-sedan.toml"  # the one car with steering-axis geometry
+    sedan.write_text(template_text("sedan"))
+    ran = 0
+    for path in [*sorted(glob.glob(str(VEHICLES / "*.toml"))), str(sedan)]:
+        lacking = missing(Vehicle.from_spec(load_spec(path)), needs, kwargs)  # what its NEEDS table says
         proc = vdyn_fast(command, path, "-f", "json", *REQUIRED.get(command, ()))
         assert "Traceback" not in proc.stderr and "Warning" not in proc.stderr, (command, path, proc.stderr)
-        if proc.returncode == 0:
+        if lacking:  # refused with exactly the table's keys
+            assert proc.returncode == 2, (command, path, proc.stderr)
+            named = [line.split(": ")[1] for line in proc.stderr.splitlines() if "needs it" in line]
+            prechecked = not named and "a valve has no single front share" in proc.stderr  # refused before
+            assert named == lacking or prechecked, (command, path, proc.stderr)
+        elif proc.returncode == 0:
             assert "NaN" not in proc.stdout and "Infinity" not in proc.stdout
             json.loads(proc.stdout)
-        else:
-            assert proc.returncode == 2, (command, path, proc.stderr)
-            assert (
-                "needs it" in proc.stderr
-                or "a valve has no single front share" in proc.stderr
-                or "missing" in proc.stderr
-            ), (command, path, proc.stderr)
+            ran += 1
+        else:  # has every key, but a value the command cannot use
+            assert proc.returncode == 2 and "needs it" not in proc.stderr, (command, path, proc.stderr)
+            assert "a valve has no single front share" in proc.stderr or "missing" in proc.stderr, proc.stderr
+    assert ran, f"{command} runs on no bundled vehicle"
 
 
 def test_option_errors_carry_the_plain_name_and_the_cli_writes_the_flag():

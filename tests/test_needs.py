@@ -1,5 +1,6 @@
 """Each calculator declares what it needs of a vehicle in one table (``NEEDS``); the "missing;
-COMMAND needs it" errors are generated from it, every missing key at once."""
+COMMAND needs it" errors are generated from it, every missing key at once (on the bundled
+vehicles: tests/test_cli.py, test_every_calculator_on_every_bundled_vehicle)."""
 
 from __future__ import annotations
 
@@ -7,11 +8,11 @@ import importlib
 
 import pytest
 
-from conftest import VEHICLES, spec_text
+from conftest import spec_text
 from vdyn.calculators.needs import Need, missing, require
 from vdyn.commands import CALCULATORS, compute, parse_options
 from vdyn.errors import InputError
-from vdyn.spec.loader import LoadedSpec, load_spec, parse_toml, validate_data
+from vdyn.spec.loader import LoadedSpec, parse_toml, validate_data
 from vdyn.vehicle import Vehicle
 
 MODULE = {name: name.replace("-", "_") for name in CALCULATORS}
@@ -41,23 +42,6 @@ def test_an_empty_spec_is_refused_with_every_key_of_the_table(command):
     keys = [p.key for p in exc.value.problems]
     assert keys == expected
     assert all(f"missing; {command} needs it" in p.message for p in exc.value.problems)
-
-
-@pytest.mark.parametrize("command", sorted(CALCULATORS))
-def test_the_bundled_car_of_each_command_lacks_nothing_of_its_table(command):
-    # every command has a bundled vehicle it runs on: its table finds nothing missing there
-    from vdyn.templates import template_text
-
-    ran = []
-    sedan = vehicle_of(template_text("sedan"))  # the one with steering-axis geometry
-    for path, vehicle in [(p, Vehicle.from_spec(load_spec(str(p)))) for p in sorted(VEHICLES.glob("*.toml"))] + [
-        (VEHICLES / "template-sedan", sedan)
-    ]:
-        kwargs = parse_options(command, OPTIONS.get(command, {}))
-        if not missing(vehicle, table(command), kwargs):
-            compute(command, vehicle, kwargs)  # and then it runs
-            ran.append(path.name)
-    assert ran, f"no bundled vehicle has what {command} needs"
 
 
 def test_conditions_and_options_of_a_row():
