@@ -68,3 +68,18 @@ def test_no_other_module_holds_a_unit_factor():
         if p.name != "units.py" and pattern.search(p.read_text(encoding="utf-8"))
     ]
     assert offenders == []
+
+
+def test_angles_are_converted_by_the_registry_outside_physics():
+    """Degrees <-> radians outside physics (defaults, messages, plots) go through vdyn.units."""
+    import re
+    from pathlib import Path
+
+    src = Path(__file__).resolve().parent.parent / "src" / "vdyn"
+    pattern = re.compile(r"\b(np|math)\.(degrees|radians|deg2rad|rad2deg)\(|180\s*/\s*(math\.|np\.)?pi")
+    offenders = [
+        str(p.relative_to(src))
+        for p in src.rglob("*.py")
+        if p.name != "units.py" and "physics" not in p.parts and pattern.search(p.read_text(encoding="utf-8"))
+    ]
+    assert offenders == []

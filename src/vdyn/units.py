@@ -225,6 +225,16 @@ def display_size(kind: str, units: str = "si") -> float:
     return QUANTITIES[kind].display(units).size
 
 
+def in_display(value, kind: str, units: str = "si"):
+    """An SI value (float or array) in the display unit of ``kind`` (degrees for an angle)."""
+    return value / QUANTITIES[kind].display(units).size
+
+
+def from_display(value, kind: str, units: str = "si"):
+    """A value (float or array) in the display unit of ``kind`` as SI (degrees -> rad)."""
+    return value * QUANTITIES[kind].display(units).size
+
+
 def display_unit(kind: str, units: str = "si") -> str:
     """The display unit of ``kind`` as text (``km/h``, ``g``; ``""`` for plain numbers)."""
     unit = QUANTITIES[kind].display(units)

@@ -12,7 +12,7 @@ from vdyn.physics import handling as phys
 from vdyn.physics.aero import air_drag_factor, drive_front_share
 from vdyn.physics.psi_alpha import BOTH_AXLES_TOLERANCE, PsiAlphaCar, PsiAxle, radius_of_gyration
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.units import in_g
+from vdyn.units import from_display, in_g
 from vdyn.vehicle import Vehicle
 
 DEFAULT_RADIUS = 100.0  # m, when neither --radius nor --speed is given
@@ -207,6 +207,6 @@ def handling_diagram(
 
 def psi_rows(model: PsiAlphaCar, limit: float) -> list[list]:
     """ψ–α curves on a common slip-angle grid (physics: :meth:`PsiAxle.curve`)."""
-    grid = np.radians(np.arange(0.0, 20.0 + 1e-9, 0.25))
+    grid = from_display(np.arange(0.0, 20.0 + 1e-9, 0.25), "angle")  # 0 … 20 deg
     front, rear = model.front.curve(grid), model.rear.curve(grid)
     return [[float(a), finite_or_none(f), finite_or_none(r)] for a, f, r in zip(grid, front, rear, strict=True)]

@@ -18,10 +18,10 @@ from vdyn.calculators.needs import Need, known, require
 from vdyn.errors import InputError, OptionError, Problem
 from vdyn.physics import steering as phys
 from vdyn.result import Column, Result
-from vdyn.units import in_g
+from vdyn.units import from_display, in_g
 from vdyn.vehicle import Vehicle
 
-DEFAULT_STEER = [math.radians(d) for d in range(-45, 46, 5)]
+DEFAULT_STEER = [from_display(d, "angle") for d in range(-45, 46, 5)]  # -45 … 45 deg
 
 COLUMNS = [
     Column("steer_angle", "angle"),

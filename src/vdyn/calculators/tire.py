@@ -25,10 +25,11 @@ from vdyn.physics.tires.slip import (
     tire_forces,
 )
 from vdyn.result import Column, Result, finite_or_none
+from vdyn.units import from_display, in_display
 from vdyn.vehicle import Vehicle
 from vdyn.vehicle.tires import AxleTires
 
-DEFAULT_SLIP_ANGLES = np.radians(np.arange(0.0, 15.0 + 1e-9, 0.5))
+DEFAULT_SLIP_ANGLES = from_display(np.arange(0.0, 15.0 + 1e-9, 0.5), "angle")  # 0 … 15 deg
 DEFAULT_SLIP_RATIOS = np.round(np.arange(-0.3, 0.3 + 1e-9, 0.02), 12)
 DEFAULT_LOAD_FACTORS = (0.5, 1.0, 1.5)  # × the static wheel load
 
@@ -122,7 +123,7 @@ class AxleTire:
         if i == len(alphas) - 1 and len(alphas) > 1 and fy[-1] > fy[-2] * (1 + 1e-9):
             notes.append(
                 f"at {fz:.6g} N the lateral force still rises at the last slip angle "
-                f"({np.degrees(alphas[-1]):g} deg): the peak lies beyond the sweep"
+                f"({in_display(alphas[-1], 'angle'):g} deg): the peak lies beyond the sweep"
             )
         with np.errstate(divide="ignore", invalid="ignore"):
             row = [

@@ -5,24 +5,28 @@ from __future__ import annotations
 
 import numpy as np
 
+from vdyn.units import in_display
+
 
 def figure(plt, results, units):
     fig, (left, right) = plt.subplots(1, 2, figsize=(11, 5))
     for i, r in enumerate(results):
         d = r.plot_data
         psi = np.array([[np.nan if v is None else v for v in row] for row in d["psi"]], dtype=float)
-        line = left.plot(np.degrees(psi[:, 0]), psi[:, 1], label=f"{r.vehicle}: front ψ_F")[0]
+        line = left.plot(in_display(psi[:, 0], "angle"), psi[:, 1], label=f"{r.vehicle}: front ψ_F")[0]
         color = line.get_color()
-        left.plot(np.degrees(psi[:, 0]), psi[:, 2], color=color, linestyle="--", label=f"{r.vehicle}: rear ψ_R")
+        left.plot(
+            in_display(psi[:, 0], "angle"), psi[:, 2], color=color, linestyle="--", label=f"{r.vehicle}: rear ψ_R"
+        )
         if np.any(np.isfinite(d["critical_line"])):
             left.plot(
-                np.degrees(d["critical_line"]),
+                in_display(d["critical_line"], "angle"),
                 d["levels"],
                 color=color,
                 linestyle=":",
                 label=f"{r.vehicle}: critical line",
             )
-        right.plot(np.degrees(d["front_slip"] - d["rear_slip"]), d["levels"], color=color, label=r.vehicle)
+        right.plot(in_display(d["front_slip"] - d["rear_slip"], "angle"), d["levels"], color=color, label=r.vehicle)
         right.axhline(d["limit"], color=color, linewidth=0.8, alpha=0.5)
         right.annotate(
             f"{d['behaviour']} at {d['limit']:.3g} g",

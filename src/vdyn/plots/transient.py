@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 
 from vdyn.plots import summary_value
+from vdyn.units import in_display
 
 
 def figure(plt, results, units):
@@ -18,7 +19,7 @@ def figure(plt, results, units):
         if data["stable"]:
             step.plot(data["time"], data["yaw_rate_ratio"], label=label)
             gain.semilogx(data["frequency"], [20 * math.log10(g) for g in data["gain_ratio"]], label=label)
-            phase.semilogx(data["frequency"], [p * 180 / math.pi for p in data["phase"]], label=label)
+            phase.semilogx(data["frequency"], [in_display(p, "angle") for p in data["phase"]], label=label)
         else:
             step.plot([], [], label=f"{label}: unstable (above the critical speed)")
     step.axhline(1.0, color="grey", linewidth=0.8)
