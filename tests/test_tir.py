@@ -154,7 +154,11 @@ def test_forces_stay_within_the_files_friction(kappa, alpha, fz):
     tire = make_tire("tir", tir=FILE)
     mu = max(float(mf_tir.lateral_friction(FILE, fz)), float(mf_tir.longitudinal_friction(FILE, fz)))
     fx, fy = tire.forces(alpha, kappa, fz)
-    assert math.hypot(float(fx), float(fy)) <= mu * fz * (1 + 1e-9)
+    # the MF's vertical shift S_Vx = F_z (p_Vx1 + p_Vx2 df_z) λ_Vx λ_μx (eq. 4.E18) adds to the
+    # peak D_x = μ_x F_z of the pure-slip curve: about 1e-4 F_z in this file
+    _, dfz = mf_tir.load_increment(FILE, fz)
+    shift = abs(fz * (FILE["PVX1"] + FILE["PVX2"] * float(dfz)) * FILE["LVX"])
+    assert math.hypot(float(fx), float(fy)) <= mu * fz * (1 + 1e-9) + shift
     assert abs(float(tire.lateral_force(alpha, fz))) <= float(mf_tir.lateral_friction(FILE, fz)) * fz * (1 + 1e-9)
 
 
