@@ -19,9 +19,7 @@ def parse_sweep(text: str) -> tuple[str, list[object]]:
     """
     m = _SWEEP.match(text.strip())
     if not m:
-        raise OptionError(
-            "--sweep", f"not KEY=START:STOP:STEP (given {given(text)}, expected e.g. road.mu=0.3:0.9:0.1)"
-        )
+        raise OptionError("sweep", f"not KEY=START:STOP:STEP (given {given(text)}, expected e.g. road.mu=0.3:0.9:0.1)")
     from vdyn.options import parse_range
 
     numbers = parse_range(m["nums"], "dimensionless", "--sweep")
@@ -38,21 +36,18 @@ def combinations(sweeps: list[str]) -> list[list[tuple[str, object]]]:
     for axis in axes:
         total *= len(axis)
     if total > MAX_COMBINATIONS:
-        raise OptionError("--sweep", f"too many combinations ({total}, expected at most {MAX_COMBINATIONS})")
+        raise OptionError("sweep", f"too many combinations ({total}, expected at most {MAX_COMBINATIONS})")
     return [list(combo) for combo in itertools.product(*axes)]
 
 
-def context_columns(spec, combo: list[tuple[str, object]]) -> list[tuple[Column, object]]:
-    """Leading columns for one combination: the swept values as the spec holds them (SI)."""
+def context_columns(loaded, combo: list[tuple[str, object]]) -> list[tuple[Column, object]]:
+    """Leading columns for one combination: the swept values as the validated spec holds them (SI)."""
     from vdyn.spec.reference import dimension_of
     from vdyn.units import output_kind
 
     out = []
     for key, _ in combo:
-        node = spec
-        for part in key.split("."):
-            node = getattr(node, part, None)
         dimension = dimension_of(key)
         kind = output_kind(dimension) if dimension else "number"
-        out.append((Column(key.replace(".", "_").replace("-", "_"), kind), node))
+        out.append((Column(key.replace(".", "_").replace("-", "_"), kind), loaded.value(key)))
     return out

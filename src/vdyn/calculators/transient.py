@@ -13,15 +13,15 @@ import math
 
 import numpy as np
 
-from vdyn.calculators.cornering import CorneringSetup
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.cornering import STIFFNESS, require_positive_stiffness
+from vdyn.calculators.needs import AXLE_LOADS, Need, known, require
 from vdyn.calculators.understeer import NEUTRAL_TOLERANCE, budget
 from vdyn.physics import transient as phys
 from vdyn.physics import understeer as steady
 from vdyn.physics.loads import mass_of_weight
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
 from vdyn.units import display_size
+from vdyn.vehicle import Vehicle
 
 STEP_POINTS = 201
 #: --table frequency: 0.01 … 10 Hz, 20 points per decade
@@ -174,32 +174,36 @@ class Model:
         return np.abs(r), np.abs(r) / abs(rss), np.angle(r), np.abs(ay), np.angle(ay)
 
 
+NEEDS = (*AXLE_LOADS, STIFFNESS, Need("mass.yaw_inertia"))
+
+
 def transient(
-    loaded: LoadedSpec, *, speeds: list[float], speed: float, table: str, ay: float, side_force: float, cp: float | None
+    vehicle: Vehicle, *, speeds: list[float], speed: float, table: str, ay: float, side_force: float, cp: float | None
 ) -> Result:
     """The per-speed table (or the step / frequency table at ``speed``) and the summary; SI keywords,
     the registry's defaults in :data:`vdyn.commands.CALCULATORS`."""
-    needs = Needs(loaded, "transient")
-    setup = CorneringSetup(needs)
-    inertia = needs.get("mass.yaw_inertia")
-    needs.check()
-    setup.require_positive_stiffness()
+    require(vehicle, "transient", NEEDS)
+    inertia = known(vehicle.yaw_inertia)
+    require_positive_stiffness(vehicle)
     v = np.asarray(speeds, dtype=float)
     v_ref, force = speed, side_force
-    notes = setup.notes
-    _terms, front, rear, _roll, _cf, _cr = budget(setup, ay)
+    notes: list[str] = []
+    _terms, front, rear, _roll, _cf, _cr = budget(vehicle, ay, notes)
     d_front, d_rear = steady.axle_compliance(front), steady.axle_compliance(rear)
     k = d_front - d_rear
     k_class = 0.0 if abs(k) < NEUTRAL_TOLERANCE else k
-    car = setup.car
-    cp = cp if cp is not None else setup.vehicle.aero.center_of_pressure_ahead_of_cg
+    cp = cp if cp is not None else vehicle.aero.center_of_pressure_ahead_of_cg
+    mass, a, b, wheelbase = known(vehicle.mass), known(vehicle.a), known(vehicle.b), known(vehicle.wheelbase)
     if cp is None:
         notes.append("side-wind values are empty: they need aero.center_of_pressure_ahead_of_cg (or --cp)")
 
     model = None
     if d_front > 0 and d_rear > 0:
-        cf_axle, cr_axle = mass_of_weight(car.front_static) / d_front, mass_of_weight(car.rear_static) / d_rear
-        model = Model(car.mass, inertia, car.a, car.b, cf_axle, cr_axle, cp)
+        cf_axle, cr_axle = (
+            mass_of_weight(known(vehicle.front.static_load)) / d_front,
+            mass_of_weight(known(vehicle.rear.static_load)) / d_rear,
+        )
+        model = Model(mass, inertia, a, b, cf_axle, cr_axle, cp)
     else:
         cf_axle = cr_axle = None
         notes.append(
@@ -207,7 +211,7 @@ def transient(
             "positive, so it has no effective cornering stiffness; every value is empty"
         )
 
-    v_crit = steady.critical_speed(car.wheelbase, k_class)
+    v_crit = steady.critical_speed(wheelbase, k_class)
     names = [c.name for c in SPEED_COLUMNS[1:]]
     if model is not None:
         both = model.metrics(np.append(v, v_ref), force)  # the rows and the reference speed in one pass
@@ -234,7 +238,7 @@ def transient(
     summary = [
         (Column("reference_speed", "speed"), v_ref),
         (Column("understeer_gradient", "gradient"), k),
-        (Column("characteristic_speed", "speed"), steady.characteristic_speed(car.wheelbase, k_class)),
+        (Column("characteristic_speed", "speed"), steady.characteristic_speed(wheelbase, k_class)),
         (Column("critical_speed", "speed"), v_crit),
         (Column("front_axle_cornering_stiffness", "cornering_stiffness"), cf_axle),
         (Column("rear_axle_cornering_stiffness", "cornering_stiffness"), cr_axle),
@@ -281,6 +285,4 @@ def transient(
             ]
             for i, f in enumerate(FREQUENCIES)
         ]
-    return Result(
-        "transient", setup.vehicle.name, setup.vehicle.source, summary, columns, rows, notes, plot_data=plot_data
-    )
+    return Result("transient", vehicle.name, vehicle.source, summary, columns, rows, notes, plot_data=plot_data)

@@ -31,6 +31,18 @@ class LoadedSpec:
     def name(self) -> str:
         return self.spec.name
 
+    @property
+    def checks(self) -> list:
+        """The spec's own ``[[checks]]``."""
+        return list(self.spec.checks)
+
+    def value(self, dotted: str) -> Any:
+        """The validated (SI) value at a dotted spec key, or None where the spec has none."""
+        node: Any = self.spec
+        for part in dotted.split("."):
+            node = getattr(node, part, None)
+        return node
+
 
 _stdin_cache: bytes | None = None
 #: Largest spec file read (a vehicle spec is a few kB).
@@ -138,7 +150,7 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     key, sep, raw = text.partition("=")
     key = key.strip()
     if not sep or not key or not all(re.fullmatch(r"[A-Za-z0-9_-]+", part) for part in key.split(".")):
-        raise OptionError("--set", f"not KEY=VALUE (given {given(text)}, expected e.g. road.mu=0.8)")
+        raise OptionError("set", f"not KEY=VALUE (given {given(text)}, expected e.g. road.mu=0.8)")
     raw = raw.strip()
     try:
         value = tomllib.loads(f"v = {raw}")["v"]
@@ -146,7 +158,7 @@ def parse_override(text: str) -> tuple[list[str], Any]:
         value = raw
     if _depth(value) > MAX_DEPTH:
         raise OptionError(
-            "--set", f"{key}: " + f"nested too deeply (expected at most {MAX_DEPTH} levels of tables and arrays)"
+            "set", f"{key}: " + f"nested too deeply (expected at most {MAX_DEPTH} levels of tables and arrays)"
         )
     return key.split("."), value
 
