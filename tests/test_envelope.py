@@ -228,7 +228,7 @@ def test_wheel_loads_sum_to_the_weight(m, ay):
 def test_a_state_does_not_depend_on_the_batch_it_is_solved_in():
     # m = 0 alone used to take the pure curve for the unbraked front wheels (0.275631 g)
     # and the sampled one among braked states (0.275353 g)
-    car, _ = build_car(load_spec(SALOON), None)
+    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
     m = np.array([0.0, 0.0, 0.1, 0.2, 0.25])
     n = np.array([0.1, 0.27, 0.2, 0.15, 0.05])
     together = phys.quasi_steady_state(car, m, n, 45.8)
@@ -244,7 +244,7 @@ def test_a_state_does_not_depend_on_the_batch_it_is_solved_in():
 def test_envelope_limits_solves_rows_and_summary_as_the_separate_searches():
     from vdyn.physics.envelope_limits import envelope_limits, envelope_summary, max_cornering
 
-    car, _ = build_car(load_spec(SALOON), None)
+    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
     decels = np.array([0.0, 0.05, 0.13])
     n_max, why, state, ok, summary = envelope_limits(car, decels, 45.8)
     n_sep, why_sep, state_sep, ok_sep = max_cornering(car, decels, 45.8)
@@ -257,7 +257,7 @@ def test_envelope_limits_solves_rows_and_summary_as_the_separate_searches():
 def test_a_bracket_hint_gives_the_slip_angles_of_the_full_scan():
     # the hint (the last pass's slip angles) spares the grid scan only where the force is
     # monotone up to the hinted cell: the answers are those of the scan, to the last bit
-    car, _ = build_car(load_spec(SALOON), None)
+    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
     rng = np.random.default_rng(7)
     m, n = rng.uniform(0.0, 0.3, 200), rng.uniform(0.0, 0.32, 200)
     delta, beta = rng.uniform(0.0, 0.09, 200), rng.uniform(-0.07, 0.03, 200)
