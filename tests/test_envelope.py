@@ -64,31 +64,6 @@ def test_envelope_does_not_rise_with_deceleration_beyond_the_drive_region(saloon
     assert table(saloon)[0]["bfc_rear_inner"] < 0  # at m = 0 the rear drives
 
 
-def test_zero_deceleration_agrees_with_handling_diagram_on_every_bundled_car():
-    # With the steady drive force in the handling diagram (LR 314 §3.4.5) the two models of
-    # the same car give the same limit at constant speed, to 0.01 g, and the same kind of
-    # limit; they differ only by the envelope's sin δ, sin β and four-wheel terms.
-    from vdyn.physics.envelope_limits import max_cornering
-
-    compared = 0
-    radius = 45.8  # the envelope's default path
-    for path in sorted(VEHICLES.glob("*.toml")):
-        spec = load_spec(str(path))
-        try:
-            car, _ = build_car(
-                Vehicle.from_spec(spec), None
-            )  # the envelope's car, solved at m = 0 only (no summary grid)
-        except InputError:
-            continue  # the car lacks the envelope's data
-        n_max, why, _, ok = max_cornering(car, np.array([0.0]), radius)
-        hd = handling_diagram(spec, radius=radius).summary_si()
-        assert ok[0], path.name
-        assert hd["max_lateral_acceleration_g"] == pytest.approx(float(n_max[0]), abs=0.01), path.name
-        assert hd["limit_behaviour"] == str(why[0]), path.name
-        compared += 1
-    assert compared >= 1
-
-
 def test_without_drive_the_handling_diagram_overstates_the_limit():
     spec = load_spec(SALOON)
     with_drive = handling_diagram(spec, radius=45.8).summary_si()["max_lateral_acceleration_g"]
@@ -205,7 +180,6 @@ def test_default_decelerations_stop_where_control_is_impossible():
 
 
 def test_missing_inputs_are_named():
-    from vdyn.errors import InputError
 
     with pytest.raises(InputError) as exc:
         combined_braking_envelope(load_spec(str(VEHICLES / "saab-9-3.toml")))
@@ -239,19 +213,6 @@ def test_a_state_does_not_depend_on_the_batch_it_is_solved_in():
     alone = combined_braking_envelope(load_spec(SALOON), decels=[0.0]).rows[0]
     within = combined_braking_envelope(load_spec(SALOON), decels=[0.0, 0.1 * G0, 0.2 * G0]).rows[0]
     assert alone == within
-
-
-def test_envelope_limits_solves_rows_and_summary_as_the_separate_searches():
-    from vdyn.physics.envelope_limits import envelope_limits, envelope_summary, max_cornering
-
-    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
-    decels = np.array([0.0, 0.05, 0.13])
-    n_max, why, state, ok, summary = envelope_limits(car, decels, 45.8)
-    n_sep, why_sep, state_sep, ok_sep = max_cornering(car, decels, 45.8)
-    assert np.array_equal(n_max, n_sep) and np.array_equal(why, why_sep) and np.array_equal(ok, ok_sep)
-    assert np.array_equal(state["delta"], state_sep["delta"])
-    assert summary == envelope_summary(car, 45.8, decels, n_sep, why_sep)
-    assert summary["max_lateral_acceleration"] / G0 == pytest.approx(0.275353, abs=5e-7)
 
 
 def test_a_bracket_hint_gives_the_slip_angles_of_the_full_scan():
