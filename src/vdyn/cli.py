@@ -159,23 +159,33 @@ def run(
 
     Every option, sweep and the estimated work are checked before the first spec is read.
     """
-    from vdyn.commands import check_work, compute, parse_options
+    from vdyn.commands import CALCULATORS, check_work, compute, parse_options
     from vdyn.render import render
-    from vdyn.spec.loader import load_variants
-    from vdyn.sweep import combinations, context_columns
+    from vdyn.spec.loader import load_variants, prepare_sweep
+    from vdyn.sweep import combinations, context_columns, sweep_axes
 
     fmt = _choice(fmt, FORMATS, "--format")
     units = _choice(units, UNITS, "--units")
     kwargs = parse_options(command, options)
     combos = combinations(sweeps or [])
     _check_sweeps(sweeps or [], overrides or [], options)
-    check_work(command, kwargs, len(specs) * len(combos), sweeping=bool(sweeps))
+    as_arrays = bool(sweeps) and CALCULATORS[command].batch is not None and fmt != "table" and not plot
+    check_work(command, kwargs, len(specs) * len(combos), sweeping=bool(sweeps), batch=as_arrays)
     if plot:
         _check_plot(plot)
+    axes = sweep_axes(sweeps or [])
     results, bad = [], False
     for source in specs:
         try:
-            for loaded, combo in load_variants(source, overrides or [], combos):
+            prepared = prepare_sweep(source, overrides or [], axes) if axes else None
+            batch = _batch(command, prepared, kwargs, fmt, units) if as_arrays and prepared is not None else None
+            if batch is not None:
+                results.append(batch)
+                continue
+            variants = (
+                prepared.variants(combos) if prepared is not None else load_variants(source, overrides or [], combos)
+            )
+            for loaded, combo in variants:
                 if isinstance(loaded, InputError):
                     raise loaded
                 result = compute(command, loaded, kwargs)
@@ -193,6 +203,36 @@ def run(
         write_plot(results, plot, units)
     if bad:
         raise typer.Exit(2)
+
+
+def _batch(command: str, prepared, kwargs: dict[str, Any], fmt: str, units: str):
+    """A whole sweep in one call of the calculator's batch form (:mod:`vdyn.batch`), or None
+    where the per-point path must run instead: a value error that names a point, a vehicle
+    value the batch form cannot take as an array, or JSON keys a per-point object would merge.
+    """
+    import warnings
+
+    from vdyn.batch import unique_keys
+    from vdyn.commands import CALCULATORS, precheck
+    from vdyn.sweep import batch_context
+    from vdyn.vehicle import Vehicle
+
+    load = CALCULATORS[command].batch
+    assert load is not None
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # pydantic's serializer on an array field (model_dump)
+            vehicle = Vehicle.from_spec(prepared.arrays())
+        precheck(command, vehicle, kwargs)
+        result = load()(vehicle, prepared.points, **kwargs)
+    except (InputError, TypeError, ValueError, AttributeError, IndexError):
+        return None
+    if result is None:
+        return None
+    result.context = batch_context(prepared.keys, prepared.grid())
+    if fmt == "json" and not unique_keys(result, units):
+        return None
+    return result
 
 
 def _version(value: bool) -> None:

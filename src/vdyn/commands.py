@@ -52,6 +52,7 @@ class Cost:
     per_point: float = 0.0
     points: str | None = None  # the keyword whose length counts
     default_points: int = 0  # points when that option is not given
+    sweep_point: float | None = None  # per sweep point and range point when the batch form runs a sweep
 
 
 @dataclass(frozen=True)
@@ -66,6 +67,8 @@ class Calculator:
     help: str = ""
     example: str = ""
     plot: bool = False  # offers --plot FILE
+    #: the calculator's batch form for sweeps (:mod:`vdyn.batch`): returns it, or None
+    batch: Callable[[], Callable[..., Any]] | None = None
 
     @property
     def function(self) -> Callable[..., Any]:
@@ -109,6 +112,12 @@ def _traction():
     return traction
 
 
+def _traction_batch():
+    from vdyn.calculators.traction import traction_batch
+
+    return traction_batch
+
+
 def _brake_efficiency():
     from vdyn.calculators.brake_efficiency import brake_efficiency
 
@@ -143,10 +152,11 @@ CALCULATORS: dict[str, Calculator] = {
     "traction": Calculator(
         _traction,
         {"mu": MU},
-        Cost(1.5),
+        Cost(1.5, sweep_point=0.01),
         short_help="Traction limit and gradeability per drive layout.",
         help="Traction-limited acceleration and gradeability per drive configuration (Gillespie 2-23…2-26).",
         example="vdyn traction vehicles/gillespie-rwd-sedan.toml --mu 0.8 --format csv",
+        batch=_traction_batch,
     ),
     "brake-efficiency": Calculator(
         _brake_efficiency,
@@ -644,8 +654,12 @@ def work(command: str, kwargs: dict[str, Any]) -> float:
     return cost.per_run + cost.per_point * points
 
 
-def check_work(command: str, kwargs: dict[str, Any], runs: int, sweeping: bool = True) -> None:
-    """Refuse, before any work starts, a command whose estimated work exceeds the budget."""
+def check_work(command: str, kwargs: dict[str, Any], runs: int, sweeping: bool = True, batch: bool = False) -> None:
+    """Refuse, before any work starts, a command whose estimated work exceeds the budget.
+
+    ``batch``: a sweep that the calculator's batch form evaluates as arrays, costing
+    ``Cost.sweep_point`` per point and row instead of a whole run per point.
+    """
     calculator = CALCULATORS[command]
     cost = calculator.cost
     what = (
@@ -657,6 +671,8 @@ def check_work(command: str, kwargs: dict[str, Any], runs: int, sweeping: bool =
     if cost.points and kwargs.get(cost.points) is not None:
         points = len(kwargs[cost.points])
     estimate = runs * work(command, kwargs)
+    if batch and cost.sweep_point is not None:
+        estimate = cost.per_run + runs * cost.sweep_point * max(points, 1)
     if estimate > WORK_BUDGET:
         detail = f"{runs} runs" + (f" × {points} points" if cost.points else "")
         raise OptionError(

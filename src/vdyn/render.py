@@ -86,6 +86,12 @@ def as_json(result: Result, units: str) -> dict[str, Any]:
 
 def write_json(results: list[Result], units: str, out: TextIO) -> None:
     for r in results:
+        if not isinstance(r, Result):  # a sweep evaluated as arrays (vdyn.batch.BatchResult)
+            from vdyn.batch import json_chunks
+
+            for text in json_chunks(r, units):
+                out.write(text)
+            continue
         out.write(json.dumps(as_json(r, units), allow_nan=False) + "\n")
 
 
@@ -126,6 +132,15 @@ def write_csv(
     writer = csv.writer(out, lineterminator="\n")
     header_written = None
     for r in results:
+        if not isinstance(r, Result):  # a sweep evaluated as arrays (vdyn.batch.BatchResult)
+            from vdyn.batch import csv_chunks
+
+            for header, text in csv_chunks(r, units, many):
+                if header != header_written:
+                    writer.writerow(header)
+                    header_written = header
+                out.write(text)
+            continue
         if _summary_as_row(r):
             cols = [c for c, _ in r.context] + [c for c, _ in r.summary]
             rows = [[v for _, v in r.context] + [v for _, v in r.summary]]

@@ -44,12 +44,45 @@ def combinations(sweeps: list[str]) -> list[list[tuple[str, object]]]:
 
 def context_columns(loaded, combo: list[tuple[str, object]]) -> list[tuple[Column, object]]:
     """Leading columns for one combination: the swept values as the validated spec holds them (SI)."""
+    return [(context_column(key), loaded.value(key)) for key, _ in combo]
+
+
+def context_column(key: str) -> Column:
+    """The leading column of a swept key: its name, and the output kind of its dimension."""
     from vdyn.spec.reference import dimension_of
     from vdyn.units import output_kind
 
-    out = []
-    for key, _ in combo:
-        dimension = dimension_of(key)
-        kind = output_kind(dimension) if dimension else "number"
-        out.append((Column(key.replace(".", "_").replace("-", "_"), kind), loaded.value(key)))
-    return out
+    dimension = dimension_of(key)
+    kind = output_kind(dimension) if dimension else "number"
+    return Column(key.replace(".", "_").replace("-", "_"), kind)
+
+
+def batch_context(keys: list[str], grid: list) -> list[tuple[Column, object]]:
+    """:func:`context_columns` of every point at once: each key's SI values over the points."""
+    return [(context_column(key), values) for key, values in zip(keys, grid, strict=True)]
+
+
+def sweep_axes(sweeps: list[str]) -> list[tuple[str, list[object]]]:
+    """Each ``--sweep`` as (dotted key, its values), in command-line order (the first varies slowest)."""
+    return [parse_sweep(s) for s in sweeps]
+
+
+def corner_indices(si_axes: list[list[float]]) -> list[tuple[int, ...]]:
+    """The corners of a sweep grid: per axis the index of its smallest and its largest SI value.
+
+    Why the corners suffice: every rule of a spec (a field's bounds and the physical limits of
+    :mod:`vdyn.spec.models`, and the cross-key rules of :mod:`vdyn.spec.rules` and the models'
+    validators: ``h < L``, ``2 m_u < W/g``, ``sliding_mu <= mu``, ``|m k² - I| <= tol I``, the
+    Burckhardt peak and slope, the shift speed inside the engine's range, ``revs_per_km``
+    agreeing with ``rolling_radius``) is a set of inequalities ``g(x) <= 0`` whose ``g`` is
+    monotone in each value it reads. A monotone ``g`` takes its largest value over a box at one
+    of the box's corners, so a grid whose corners all validate has no invalid point inside.
+    """
+    import itertools
+
+    ends = []
+    for values in si_axes:
+        low = min(range(len(values)), key=values.__getitem__)
+        high = max(range(len(values)), key=values.__getitem__)
+        ends.append(sorted({low, high}))
+    return list(itertools.product(*ends))

@@ -113,3 +113,93 @@ def traction(vehicle: Vehicle, *, mu: float | None = None) -> Result:
     if fr:
         notes.append(f"gradeability includes rolling resistance f_r = {fr:g}")
     return Result("traction", vehicle.name, vehicle.source, summary, COLUMNS, rows, notes)
+
+
+def traction_batch(vehicle: Vehicle, points: int, *, mu: float | None = None):
+    """:func:`traction` of every point of a sweep at once (:mod:`vdyn.batch`): the vehicle's
+    swept values are arrays of shape (points, 1); the same equations, rows and notes."""
+    import numpy as np
+
+    from vdyn.batch import BatchResult
+
+    require(vehicle, "traction", NEEDS, mu=mu)
+    mu = vehicle.road_mu if mu is None else mu
+    weight, mass, h, L = vehicle.weight, vehicle.mass, vehicle.cg_height, vehicle.wheelbase
+    assert mu is not None and weight is not None and mass is not None and h is not None and L is not None
+    nf = vehicle.driveline.final_drive_ratio
+    kf, kr = vehicle.front.roll_stiffness, vehicle.rear.roll_stiffness
+    radius = {axle: vehicle.axle(axle).tire.rolling_radius for axle in ("front", "rear")}
+    tracks = {"front": vehicle.front.track, "rear": vehicle.rear.track}
+    fr = vehicle.aero.rolling_resistance_coefficient or 0.0
+
+    def column(x) -> np.ndarray:
+        return np.broadcast_to(np.asarray(x, dtype=float), (points, 1))
+
+    notes: list[tuple[object, str]] = []
+    cols: list[list[np.ndarray]] = [[], [], [], []]
+    empty = column(np.nan)
+    with np.errstate(all="ignore"):
+        for config in CONFIGURATIONS:
+            if config == "awd":
+                force, load = mu * weight, weight
+                grade = phys.gradeability(1.0, h, L, mu, rear=None, rolling_resistance=fr)
+            else:
+                rear = config.startswith("rwd")
+                axle = "rear" if rear else "front"
+                static = known(vehicle.axle(axle).static_load)
+                shift = 0.0
+                if config.endswith("solid-open"):
+                    absent = [
+                        k
+                        for k, v in (
+                            ("driveline.final_drive_ratio", nf),
+                            ("tires.rolling_radius", radius[axle]),
+                            (f"geometry.{axle}_track", tracks[axle]),
+                            ("suspension.front_roll_stiffness", kf),
+                            ("suspension.rear_roll_stiffness", kr),
+                        )
+                        if v is None
+                    ]
+                    if absent:
+                        notes.append((True, f"{config}: needs {', '.join(absent)}; left empty"))
+                        for c in cols:
+                            c.append(empty)
+                        continue
+                    assert nf is not None and kf is not None and kr is not None
+                    shift = phys.drive_torque_shift(radius[axle], nf, tracks[axle], kf if rear else kr, kf + kr)
+                force = phys.max_tractive_force(weight, static, h, L, mu, rear=rear, shift=shift)
+                load = phys.dynamic_drive_axle_load(static, weight, h, L, force, rear=rear)
+                grade = phys.gradeability(static / weight, h, L, mu, rear=rear, shift=shift, rolling_resistance=fr)
+                notes.append(
+                    (
+                        ~np.isfinite(column(force)),
+                        f"{config}: the front axle lifts before the rear tyres reach their traction limit",
+                    )
+                )
+            f = column(force)
+            ok = np.isfinite(f)
+            cols[0].append(np.where(ok, f, np.nan))
+            cols[1].append(np.where(ok, f / mass, np.nan))
+            cols[2].append(np.where(ok, column(load), np.nan))
+            cols[3].append(column(grade))
+    rows = [list(CONFIGURATIONS)] + [np.hstack(c) for c in cols]
+
+    own = own_configuration(vehicle.driveline)
+    if own in CONFIGURATIONS:
+        i = CONFIGURATIONS.index(own)
+        own_force, own_accel = rows[1][:, i], rows[2][:, i]
+    else:
+        own_force = own_accel = np.full(points, np.nan)
+    if own is None:
+        notes.append((True, "the summary needs driveline.driven to know the spec's own configuration"))
+    else:
+        notes.append((~np.isfinite(own_force), f"the spec's own configuration ({own}) could not be computed"))
+    summary = [
+        (Column("configuration", "text"), own),
+        (Column("max_tractive_force", "force"), own_force),
+        (Column("max_acceleration", "acceleration"), own_accel),
+        (Column("mu"), column(mu).ravel()),
+    ]
+    if fr:
+        notes.append((True, f"gradeability includes rolling resistance f_r = {fr:g}"))
+    return BatchResult("traction", vehicle.name, vehicle.source, points, summary, COLUMNS, rows, 5, notes)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import difflib
 import json
+import math
 import re
 import sys
 import tomllib
@@ -368,3 +369,105 @@ def load_spec(source: str, overrides: list[str] | None = None) -> LoadedSpec:
     data = parse_toml(read_source(source), source)
     data = apply_overrides(data, overrides or [], source)
     return LoadedSpec(validate_data(data, source), source)
+
+
+def _swept_dimension(key: str) -> str | None:
+    """The dimension of a plain quantity field (``Q``) at a dotted spec key, else None."""
+    from vdyn.spec.models import field_meta
+
+    model: type[BaseModel] | None = Spec
+    parts = key.split(".")
+    for i, part in enumerate(parts):
+        if model is None or part not in model.model_fields:
+            return None
+        field = model.model_fields[part]
+        if i == len(parts) - 1:
+            return field_meta(field)[0]
+        model = submodel(field.annotation)
+    return None
+
+
+def _replaced(model: BaseModel, path: list[str], value: Any) -> BaseModel:
+    """``model`` with the value at ``path`` replaced, without validation (``model_copy``)."""
+    if len(path) == 1:
+        return model.model_copy(update={path[0]: value})
+    return model.model_copy(update={path[0]: _replaced(getattr(model, path[0]), path[1:], value)})
+
+
+@dataclass(frozen=True)
+class SweepBase:
+    """A sweep whose grid corners validated: every point is the validated corner spec with the
+    swept SI values put in (no validation per point).
+
+    ``si[k]`` holds axis k's SI values, as validation converts them (:func:`vdyn.quantities.to_si`).
+    """
+
+    spec: Spec
+    source: str
+    keys: list[str]
+    si: list[Any]  # numpy arrays
+
+    @property
+    def points(self) -> int:
+        return math.prod(len(a) for a in self.si)
+
+    def grid(self) -> list[Any]:
+        """Each axis's SI value at every point, in :func:`vdyn.sweep.combinations` order."""
+        import numpy as np
+
+        mesh = np.meshgrid(*self.si, indexing="ij")
+        return [m.ravel() for m in mesh]
+
+    def spec_with(self, values: list[Any]) -> Spec:
+        spec = self.spec
+        for key, value in zip(self.keys, values, strict=True):
+            spec = _replaced(spec, key.split("."), value)  # type: ignore[assignment]
+        return spec
+
+    def variants(self, combos: list[list[tuple[str, object]]]):
+        """(LoadedSpec, combo) per combination, as :func:`load_variants` yields them."""
+        grid = [g.tolist() for g in self.grid()]
+        for i, combo in enumerate(combos):
+            yield LoadedSpec(self.spec_with([g[i] for g in grid]), self.source), combo
+
+    def arrays(self) -> LoadedSpec:
+        """One spec holding every point: each swept value an array of shape (points, 1)."""
+        return LoadedSpec(self.spec_with([g[:, None] for g in self.grid()]), self.source)
+
+
+def prepare_sweep(source: str, overrides: list[str], axes: list[tuple[str, list[object]]]) -> SweepBase | None:
+    """Validate a sweep once: the spec at each corner of the grid (see
+    :func:`vdyn.sweep.corner_indices`), and every swept value's SI conversion within its
+    corners' values. None when anything fails or a key is not a plain quantity field: the
+    caller then loads each point as before, so every message stays as it is.
+
+    A spec that cannot be read or parsed raises here, as :func:`load_variants` does.
+    """
+    import copy
+
+    import numpy as np
+
+    from vdyn.quantities import QuantityError, to_si
+    from vdyn.sweep import corner_indices
+
+    base = apply_overrides(parse_toml(read_source(source), source), overrides or [], source)
+    dims = [_swept_dimension(key) for key, _ in axes]
+    if not axes or any(d is None for d in dims):
+        return None
+    try:
+        si = [[to_si(v, dim) for v in values] for (_, values), dim in zip(axes, dims, strict=True)]  # type: ignore[arg-type]
+    except QuantityError:
+        return None
+    spec = None
+    for corner in corner_indices(si):
+        combo = [(key, values[i]) for (key, values), i in zip(axes, corner, strict=True)]
+        try:
+            spec = validate_data(apply_values(copy.deepcopy(base), combo, source), source)
+        except InputError:
+            return None
+        for (key, _), i, values in zip(axes, corner, si, strict=True):
+            if LoadedSpec(spec, source).value(key) != values[i]:
+                return None  # validation changed the value: not a plain quantity
+    assert spec is not None
+    arrays = [np.asarray(values, dtype=float) for values in si]
+    return SweepBase(spec, source, [key for key, _ in axes], arrays)
