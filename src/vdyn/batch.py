@@ -23,7 +23,7 @@ from vdyn.result import Column
 from vdyn.units import QUANTITIES
 
 #: Lines formatted at once (bounds the memory of a large sweep).
-CHUNK = 20_000
+CHUNK = 50_000
 #: Kinds a batch column may hold: numbers (float arrays, NaN = null) or text (str or None).
 NUMERIC_KINDS = frozenset(k for k in QUANTITIES if k not in ("text", "flag", "count"))
 
@@ -78,49 +78,123 @@ class BatchResult:
 
 
 # ---- formatting whole columns ---------------------------------------------------------------
+# Every line of a chunk is a row of a byte matrix: each cell a fixed-width field padded with
+# NUL bytes, which are dropped at the end (no text written here contains one: see
+# BatchResult.writable).
 
 
-def rounded(x: np.ndarray) -> np.ndarray:
-    """``float(f"{v:.6g}") + 0.0`` of every finite ``v``, computed with numpy.
+_P10 = 10.0 ** np.arange(-22, 23)  # exact powers of ten (float64 holds 10^k exactly for |k| <= 22)
 
-    The mantissa is found in floating point; where it lies within 1e-6 of a rounding tie,
-    or the exponent is outside the range where powers of ten are exact, the value is
-    rounded by Python's formatting instead, so the result is always the same float.
+
+def decimal_digits(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(m, E) with ``f"{v:.5e}"`` = m's six digits times 10^E for each finite nonzero ``v``:
+    the 6 significant digits Python rounds ``v`` to (``vdyn.render._plain``).
+
+    The mantissa is found in floating point; where it lies within 1e-6 of a rounding tie, or
+    the power of ten is not exact, or ``log10`` was one off, Python's formatting gives it
+    instead, so the digits are always Python's.
     """
     ax = np.abs(x)
     with np.errstate(all="ignore"):
         e = np.floor(np.log10(ax))
-        k = 5.0 - e
-        exact = np.abs(k) <= 22
-        kk = np.where(exact, k, 0.0)
-        p = 10.0 ** np.abs(kk)
-        s = np.where(kk >= 0, ax * p, ax / p)
-        m = np.rint(s)
-        y = np.where(kk >= 0, m / p, m * p)
-        bad = ~exact | (ax == 0) | (s < 1e5) | (s >= 999999.5) | (np.abs(s - np.floor(s) - 0.5) < 1e-6)
-    y = np.copysign(y, x) + 0.0
+    e = np.nan_to_num(e, nan=0.0, posinf=0.0, neginf=0.0).astype(np.int64)
+    k = 5 - e
+    exact = np.abs(k) <= 22
+    p = _P10[np.where(exact, k, 0) + 22]
+    s = ax * p  # x·10^k, one rounding (10^k exact)
+    m = np.rint(s)
+    bad = ~exact | (s < 1e5) | (m >= 1e6) | (np.abs(s - np.floor(s) - 0.5) < 1e-6)
+    mi = np.where(bad, 0, m).astype(np.int64)
     for i in np.flatnonzero(bad).tolist():
-        y[i] = float(f"{x[i]:.6g}") + 0.0
-    return y
+        digits, exponent = f"{abs(float(x[i])):.5e}".split("e")
+        mi[i], e[i] = int(digits.replace(".", "")), int(exponent)
+    return mi, e
 
 
-_FIXED, _GENERAL = b"%.1f", b"%.6g"
-_NULL = {"csv": (b"%.0s", ""), "json": (b"%.4s", "null")}
-_TEXT = b"%-0s"  # "%s", 4 characters wide as every other value's conversion
+def _three(strip: bool) -> np.ndarray:
+    out = np.zeros((1000, 3), dtype=np.uint8)
+    for i in range(1000):
+        text = f"{i:03d}".rstrip("0") if strip else f"{i:03d}"
+        out[i, : len(text)] = np.frombuffer(text.encode(), dtype=np.uint8)
+    return out
 
 
-def number_part(si: np.ndarray, column: Column, units: str, style: str) -> tuple[np.ndarray, np.ndarray]:
-    """(conversions, values) of a column of SI numbers: the ``%`` conversion of each cell
-    (4 bytes) and the value it formats."""
-    shown = np.asarray(si, dtype=float) / QUANTITIES[column.kind].display(units).size
-    finite = np.isfinite(shown)
-    y = rounded(np.where(finite, shown, 1.0))
-    fixed = (y == np.floor(y)) & (np.abs(y) < 1e16)
-    null_code, null_value = _NULL[style]
-    codes = np.where(finite, np.where(fixed, _FIXED, _GENERAL), null_code)
-    values = y.astype(object)
-    values[~finite] = null_value
-    return codes, values
+#: rows 0-999: i as three digits; rows 1000-1999: the same without trailing zeros (0: none)
+_DIGITS = np.ascontiguousarray(np.vstack([_three(False), _three(True)])).view("V3").ravel()
+_ZERO, _DOT = ord("0"), ord(".")
+
+
+def _layout(e: int) -> tuple[int, list[tuple[str, Any]]]:
+    """The text of a 6-digit mantissa at decimal exponent ``e`` as Python's ``repr`` lays it
+    out: (width, parts); a part is ("full"/"strip", first, stop) digits or ("text", literal)."""
+    if 0 <= e < 16:
+        whole = min(e + 1, 6)
+        parts: list[tuple[str, Any]] = [("full", 0, whole), ("text", "0" * (e + 1 - whole) + ".")]
+        parts.append(("frac", whole, 6) if whole < 6 else ("text", "0"))
+    elif -4 <= e < 0:
+        parts = [("text", "0." + "0" * (-e - 1)), ("strip", 0, 6)]
+    else:
+        parts = [("full", 0, 1), ("dot", None), ("strip", 1, 6), ("text", f"e{e:+03d}")]
+    width = sum(len(p[1]) if p[0] == "text" else 1 if p[0] == "dot" else p[2] - p[1] for p in parts)
+    return width, parts
+
+
+def repr_bytes(x: np.ndarray) -> np.ndarray:
+    """``repr(float(f"{v:.6g}") + 0.0)`` of each finite ``v`` as rows of a NUL-padded byte
+    matrix: fixed notation for decimal exponents -4 … 15, else scientific (``1.5e-05``,
+    ``1e+16``), exactly as Python writes a float."""
+    n = x.size
+    zero = x == 0
+    m, E = decimal_digits(np.where(zero, 1.0, x))
+    odd = np.abs(E) > 290  # near the ends of the float range (subnormals): Python writes these
+    mf = m.astype(float)
+    hi = np.floor((mf + 0.5) / 1000.0)
+    lo = (mf - hi * 1000.0).astype(np.intp)
+    hi = hi.astype(np.intp)
+    digits = np.empty((n, 4), dtype="V3")  # full high, full low, stripped high, stripped low
+    digits[:, 0] = _DIGITS[hi]
+    digits[:, 1] = _DIGITS[lo]
+    digits[:, 2] = _DIGITS[hi + np.where(lo == 0, 1000, 0)]
+    digits[:, 3] = _DIGITS[lo + 1000]
+    raw = digits.view(np.uint8).reshape(n, 12)
+    full, strip = raw[:, :6], raw[:, 6:]
+    exponents = np.unique(E[~zero & ~odd]).tolist()
+    layouts = {e: _layout(e) for e in exponents}
+    width = 1 + max([w for w, _ in layouts.values()] + [3] + [13] * bool(odd.any()))
+    out = np.zeros((n, width), dtype=np.uint8)
+    packed = out.view(f"V{width}").ravel()
+    negative = (x < 0).astype(np.uint8) * ord("-")
+    for e in exponents:
+        idx = np.flatnonzero((E == e) & ~zero & ~odd)
+        g = idx.size
+        piece = np.zeros((g, width), dtype=np.uint8)
+        piece[:, 0] = negative[idx]
+        f, st = full[idx], strip[idx]
+        at = 1
+        for part in layouts[e][1]:
+            kind = part[0]
+            if kind == "text":
+                piece[:, at : at + len(part[1])] = np.frombuffer(part[1].encode(), dtype=np.uint8)
+                at += len(part[1])
+            elif kind == "dot":
+                piece[:, at] = np.where(st[:, 1] == 0, 0, _DOT)
+                at += 1
+            else:
+                a, b = part[1], part[2]
+                piece[:, at : at + b - a] = (f if kind == "full" else st)[:, a:b]
+                if kind == "frac":
+                    piece[:, at] = np.where(piece[:, at] == 0, _ZERO, piece[:, at])
+                at += b - a
+        packed[idx] = piece.view(f"V{width}").ravel()
+    out[zero, 1:4] = np.frombuffer(b"0.0", dtype=np.uint8)
+    for i in np.flatnonzero(odd & ~zero).tolist():
+        text = repr(float(f"{x[i]:.6g}") + 0.0).encode()
+        out[i] = 0
+        out[i, : len(text)] = np.frombuffer(text, dtype=np.uint8)
+    return out
+
+
+_NULL = {"csv": "", "json": "null"}
 
 
 def _escape(text: str, style: str) -> str:
@@ -131,57 +205,64 @@ def _escape(text: str, style: str) -> str:
     return buffer.getvalue()[:-2]
 
 
-def text_part(values: list[Any], style: str) -> tuple[np.ndarray, np.ndarray]:
-    """(conversions, values) of a column of texts (None: empty or null)."""
-    null_code, null_value = _NULL[style]
-    cache: dict[Any, str] = {}
-    out = np.empty(len(values), dtype=object)
-    codes = np.empty(len(values), dtype="S4")
-    for i, v in enumerate(values):
-        if v is None:
-            codes[i], out[i] = null_code, null_value
-        else:
-            if v not in cache:
-                cache[v] = _escape(v, style)
-            codes[i], out[i] = _TEXT, cache[v]
-    return codes, out
+def _table(texts: list[str]) -> np.ndarray:
+    """Texts as rows of a NUL-padded byte matrix."""
+    raw = [t.encode() for t in texts]
+    width = max([len(r) for r in raw] + [1])
+    out = np.zeros((len(raw), width), dtype=np.uint8)
+    for i, r in enumerate(raw):
+        out[i, : len(r)] = np.frombuffer(r, dtype=np.uint8)
+    return out
 
 
-def literal(text: str) -> str:
-    return text.replace("%", "%%")
+def number_cells(si: np.ndarray, column: Column, units: str, style: str) -> np.ndarray:
+    """A column of SI numbers as shown: ``_plain(column.display(v, units))``, written as the
+    CSV cell or JSON value of each (empty or null where not finite)."""
+    shown = np.asarray(si, dtype=float) / QUANTITIES[column.kind].display(units).size
+    finite = np.isfinite(shown)
+    cells = repr_bytes(np.where(finite, shown, 1.0))
+    if not finite.all():
+        null = _table([_NULL[style]])[0]
+        cells = np.hstack([cells, np.zeros((cells.shape[0], max(0, null.size - cells.shape[1])), dtype=np.uint8)])
+        cells[~finite] = 0
+        cells[~finite, : null.size] = null
+    return cells
 
 
-class Template:
-    """Lines built column by column: literal text and (conversion, value) parts, formatted by
-    one ``%`` operation per chunk."""
+def text_cells(values: list[Any], style: str) -> np.ndarray:
+    """A column of texts (None: empty or null) as CSV cells or JSON values."""
+    distinct = list(dict.fromkeys(values))
+    table = _table([_NULL[style] if v is None else _escape(v, style) for v in distinct])
+    index = {v: i for i, v in enumerate(distinct)}
+    return table[np.fromiter((index[v] for v in values), dtype=np.int64, count=len(values))]
+
+
+class Lines:
+    """Lines built column by column as byte matrices; NUL padding dropped when rendered."""
 
     def __init__(self, lines: int):
         self.lines = lines
-        self.parts: list[np.ndarray] = []  # (lines, width) uint8
-        self.values: list[np.ndarray] = []  # (lines,) object
+        self.parts: list[np.ndarray] = []
 
     def text(self, text: str) -> None:
         if text:
-            raw = np.frombuffer(literal(text).encode(), dtype=np.uint8)
+            raw = np.frombuffer(text.encode(), dtype=np.uint8)
             self.parts.append(np.broadcast_to(raw, (self.lines, raw.size)))
 
-    def field(self, codes: np.ndarray, values: np.ndarray) -> None:
-        self.parts.append(np.asarray(codes, dtype="S4").view(np.uint8).reshape(self.lines, 4))
-        self.values.append(values)
+    def cells(self, cells: np.ndarray) -> None:
+        self.parts.append(cells)
 
     def render(self) -> str:
-        fmt = np.hstack(self.parts).tobytes().decode()
-        if not self.values:
-            return fmt
-        return fmt % tuple(np.stack(self.values, axis=1).ravel().tolist())
+        matrix = np.hstack(self.parts)
+        return matrix[matrix != 0].tobytes().decode()
 
 
-def _cell(template: Template, value: Any, column: Column, units: str, style: str) -> None:
+def _cell(lines: Lines, value: Any, column: Column, units: str, style: str) -> None:
     """One cell per line: ``value`` an array over the lines (numbers), or a text per line."""
     if column.kind in NUMERIC_KINDS:
-        template.field(*number_part(value, column, units, style))
+        lines.cells(number_cells(value, column, units, style))
     else:
-        template.field(*text_part(list(value), style))
+        lines.cells(text_cells(list(value), style))
 
 
 def _per_point(value: Any, points: int) -> Any:
@@ -193,6 +274,23 @@ def _per_point(value: Any, points: int) -> Any:
     return [value] * points
 
 
+def _texts(r: BatchResult) -> list[str]:
+    texts = [r.command, r.vehicle, r.source] + [t for _, t in r.note_masks]
+    for _, v in r.summary + r.context:
+        texts += [x for x in _per_point(v, 1) if isinstance(x, str)] if not isinstance(v, np.ndarray) else []
+    for v in r.rows:
+        if not isinstance(v, np.ndarray):
+            texts += [x for x in v if isinstance(x, str)]
+    return texts
+
+
+def writable(r: BatchResult) -> bool:
+    """Every text of the result can be written by these writers (none holds a NUL character)
+    and every column is numbers or text."""
+    kinds = [c.kind for c in r.columns] + [c.kind for c, _ in r.summary + r.context]
+    return all("\0" not in t for t in _texts(r)) and all(k in NUMERIC_KINDS or k == "text" for k in kinds)
+
+
 def csv_chunks(r: BatchResult, units: str, many: bool):
     """(header, text) per chunk of points: the rows of :func:`vdyn.render.write_csv`."""
     cols = [c for c, _ in r.context] + r.columns
@@ -202,8 +300,7 @@ def csv_chunks(r: BatchResult, units: str, many: bool):
     name = _escape(r.vehicle, "csv") + "," if many else ""
     for start in range(0, r.points, per):
         stop = min(start + per, r.points)
-        n = (stop - start) * r.nrows
-        t = Template(n)
+        t = Lines((stop - start) * r.nrows)
         t.text(name)
         for j, (c, v) in enumerate(context):
             t.text("," if j else "")
@@ -235,21 +332,18 @@ def json_chunks(r: BatchResult, units: str):
         f'"units": {_dumps(units)}, "summary": {{'
     )
 
-    def put(t: Template, c: Column, v: Any, start: int, stop: int, first: bool, row: int | None = None) -> None:
+    def put(t: Lines, c: Column, v: Any, start: int, stop: int, first: bool, row: int | None = None) -> None:
         t.text(("" if first else ", ") + _dumps(c.key(units)) + ": ")
-        if row is not None:
-            if isinstance(v, np.ndarray):
-                _cell(t, np.broadcast_to(v, (r.points, r.nrows))[start:stop, row], c, units, "json")
-            else:
-                _cell(t, [v[row]] * (stop - start), c, units, "json")
+        if row is None:
+            _cell(t, v[start:stop], c, units, "json")
         elif isinstance(v, np.ndarray):
-            _cell(t, v[start:stop], c, units, "json")
+            _cell(t, np.broadcast_to(v, (r.points, r.nrows))[start:stop, row], c, units, "json")
         else:
-            _cell(t, v[start:stop], c, units, "json")
+            _cell(t, [v[row]] * (stop - start), c, units, "json")
 
     for start in range(0, r.points, per):
         stop = min(start + per, r.points)
-        t = Template(stop - start)
+        t = Lines(stop - start)
         t.text(head)
         for j, (c, v) in enumerate(summary):
             put(t, c, v, start, stop, j == 0)
@@ -267,9 +361,11 @@ def json_chunks(r: BatchResult, units: str):
             for j, (c, v) in enumerate(context):
                 put(t, c, v, start, stop, j == 0)
             t.text("}")
-        notes = [json.dumps(n) for n in map(list, r.point_notes(start, stop))]
         t.text(', "notes": ')
-        t.field(np.full(stop - start, _TEXT, dtype="S4"), np.asarray(notes, dtype=object))
+        notes = [json.dumps(n) for n in r.point_notes(start, stop)]
+        distinct = list(dict.fromkeys(notes))
+        index = {n: i for i, n in enumerate(distinct)}
+        t.cells(_table(distinct)[np.fromiter((index[n] for n in notes), dtype=np.int64, count=len(notes))])
         t.text("}\n")
         yield t.render()
 
