@@ -312,8 +312,8 @@ def csv_chunks(r: BatchResult, units: str, many: bool):
             t.text("," if j or context else "")
             if isinstance(v, np.ndarray):
                 _cell(t, np.broadcast_to(v, (r.points, r.nrows))[start:stop].ravel(), c, units, "csv")
-            else:
-                _cell(t, list(v) * (stop - start), c, units, "csv")
+            else:  # the same texts at every point
+                t.cells(np.tile(text_cells(list(v), "csv"), (stop - start, 1)))
         t.text("\n")
         yield header, t.render()
 
@@ -339,7 +339,7 @@ def json_chunks(r: BatchResult, units: str):
         elif isinstance(v, np.ndarray):
             _cell(t, np.broadcast_to(v, (r.points, r.nrows))[start:stop, row], c, units, "json")
         else:
-            _cell(t, [v[row]] * (stop - start), c, units, "json")
+            t.text(_NULL["json"] if v[row] is None else _dumps(v[row]))
 
     for start in range(0, r.points, per):
         stop = min(start + per, r.points)

@@ -103,12 +103,15 @@ def _fail(lines: list[str]) -> None:
     _err("".join(line + "\n" for line in lines))
 
 
-def _check_sweeps(sweeps: list[str], overrides: list[str], options: dict[str, Any]) -> None:
-    """Sweeps that would be mislabelled: a key swept twice, also --set, or road.mu with --mu."""
+def _check_sweeps(
+    sweeps: list[str], overrides: list[str], options: dict[str, Any], keys: list[str] | None = None
+) -> None:
+    """Sweeps that would be mislabelled: a key swept twice, also --set, or road.mu with --mu
+    (``keys``: the swept keys, when the sweeps are parsed already)."""
     from vdyn.spec.loader import parse_override
     from vdyn.sweep import parse_sweep
 
-    keys = [parse_sweep(s)[0] for s in sweeps]
+    keys = [parse_sweep(s)[0] for s in sweeps] if keys is None else keys
     set_keys = {".".join(parse_override(o)[0]) for o in overrides}
     seen: set[str] = set()
     for key, text in zip(keys, sweeps, strict=True):
@@ -162,18 +165,19 @@ def run(
     from vdyn.commands import CALCULATORS, check_work, compute, parse_options
     from vdyn.render import render
     from vdyn.spec.loader import load_variants, prepare_sweep
-    from vdyn.sweep import combinations, context_columns, sweep_axes
+    from vdyn.sweep import combinations, context_columns, grid_size, sweep_axes
 
     fmt = _choice(fmt, FORMATS, "--format")
     units = _choice(units, UNITS, "--units")
     kwargs = parse_options(command, options)
-    combos = combinations(sweeps or [])
-    _check_sweeps(sweeps or [], overrides or [], options)
+    axes = sweep_axes(sweeps or [])
+    points = grid_size(axes)
+    _check_sweeps(sweeps or [], overrides or [], options, [key for key, _ in axes])
     as_arrays = bool(sweeps) and CALCULATORS[command].batch is not None and fmt != "table" and not plot
-    check_work(command, kwargs, len(specs) * len(combos), sweeping=bool(sweeps), batch=as_arrays)
+    check_work(command, kwargs, len(specs) * points, sweeping=bool(sweeps), batch=as_arrays)
     if plot:
         _check_plot(plot)
-    axes = sweep_axes(sweeps or [])
+    combos: list | None = None  # the combinations, built where a sweep runs point by point
     results, bad = [], False
     for source in specs:
         try:
@@ -182,6 +186,7 @@ def run(
             if batch is not None:
                 results.append(batch)
                 continue
+            combos = combinations(sweeps or [], axes) if combos is None else combos
             variants = (
                 prepared.variants(combos) if prepared is not None else load_variants(source, overrides or [], combos)
             )

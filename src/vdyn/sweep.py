@@ -29,17 +29,24 @@ def parse_sweep(text: str) -> tuple[str, list[object]]:
     return m["key"], [f"{x:.12g} {unit}" if unit else x for x in numbers]
 
 
-def combinations(sweeps: list[str]) -> list[list[tuple[str, object]]]:
-    """The cartesian product of all sweeps, as lists of (key, value) overrides."""
+def combinations(sweeps: list[str], axes: list[tuple[str, list[object]]] | None = None) -> list[list[tuple[str, object]]]:
+    """The cartesian product of all sweeps, as lists of (key, value) overrides (``axes``: the
+    sweeps already parsed by :func:`sweep_axes`)."""
     if not sweeps:
         return [[]]
-    axes = [[(key, v) for v in values] for key, values in (parse_sweep(s) for s in sweeps)]
+    axes = sweep_axes(sweeps) if axes is None else axes
+    grid_size(axes)
+    return [list(combo) for combo in itertools.product(*([(key, v) for v in values] for key, values in axes))]
+
+
+def grid_size(axes: list[tuple[str, list[object]]]) -> int:
+    """The number of combinations; more than :data:`MAX_COMBINATIONS` is refused."""
     total = 1
-    for axis in axes:
-        total *= len(axis)
+    for _, values in axes:
+        total *= len(values)
     if total > MAX_COMBINATIONS:
         raise OptionError("--sweep", f"too many combinations ({total}, expected at most {MAX_COMBINATIONS})")
-    return [list(combo) for combo in itertools.product(*axes)]
+    return total
 
 
 def context_columns(loaded, combo: list[tuple[str, object]]) -> list[tuple[Column, object]]:

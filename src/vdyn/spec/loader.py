@@ -435,6 +435,15 @@ class SweepBase:
         return LoadedSpec(self.spec_with([g[:, None] for g in self.grid()]), self.source)
 
 
+def _si_values(values: list[Any], dimension: str) -> list[float]:
+    """:func:`vdyn.quantities.to_si` of each value (a bare float is its own SI value)."""
+    from vdyn.quantities import to_si
+
+    if all(type(v) is float and math.isfinite(v) for v in values):
+        return values
+    return [to_si(v, dimension) for v in values]
+
+
 def prepare_sweep(source: str, overrides: list[str], axes: list[tuple[str, list[object]]]) -> SweepBase | None:
     """Validate a sweep once: the spec at each corner of the grid (see
     :func:`vdyn.sweep.corner_indices`), and every swept value's SI conversion within its
@@ -447,7 +456,7 @@ def prepare_sweep(source: str, overrides: list[str], axes: list[tuple[str, list[
 
     import numpy as np
 
-    from vdyn.quantities import QuantityError, to_si
+    from vdyn.quantities import QuantityError
     from vdyn.sweep import corner_indices
 
     base = apply_overrides(parse_toml(read_source(source), source), overrides or [], source)
@@ -455,7 +464,7 @@ def prepare_sweep(source: str, overrides: list[str], axes: list[tuple[str, list[
     if not axes or any(d is None for d in dims):
         return None
     try:
-        si = [[to_si(v, dim) for v in values] for (_, values), dim in zip(axes, dims, strict=True)]  # type: ignore[arg-type]
+        si = [_si_values(values, dim) for (_, values), dim in zip(axes, dims, strict=True)]  # type: ignore[arg-type]
     except QuantityError:
         return None
     spec = None
