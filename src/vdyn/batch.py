@@ -158,14 +158,16 @@ def repr_bytes(x: np.ndarray) -> np.ndarray:
     digits[:, 3] = _DIGITS[lo + 1000]
     raw = digits.view(np.uint8).reshape(n, 12)
     full, strip = raw[:, :6], raw[:, 6:]
-    exponents = np.unique(E[~zero & ~odd]).tolist()
+    usual = ~zero & ~odd
+    low = int(E[usual].min()) if usual.any() else 0
+    exponents = (np.flatnonzero(np.bincount(E[usual] - low)) + low).tolist() if usual.any() else []
     layouts = {e: _layout(e) for e in exponents}
     width = 1 + max([w for w, _ in layouts.values()] + [3] + [13] * bool(odd.any()))
     out = np.zeros((n, width), dtype=np.uint8)
     packed = out.view(f"V{width}").ravel()
     negative = (x < 0).astype(np.uint8) * ord("-")
     for e in exponents:
-        idx = np.flatnonzero((E == e) & ~zero & ~odd)
+        idx = np.flatnonzero((E == e) & usual)
         g = idx.size
         piece = np.zeros((g, width), dtype=np.uint8)
         piece[:, 0] = negative[idx]

@@ -124,6 +124,12 @@ def _brake_efficiency():
     return brake_efficiency
 
 
+def _brake_efficiency_batch():
+    from vdyn.calculators.brake_efficiency import brake_efficiency_batch
+
+    return brake_efficiency_batch
+
+
 def _understeer():
     from vdyn.calculators.understeer import understeer
 
@@ -171,10 +177,11 @@ CALCULATORS: dict[str, Calculator] = {
                 help="Front application pressures >= 0: list or START:STOP:STEP, unit optional (bare numbers kPa).",
             ),
         },
-        Cost(2.0, 0.01, "pressures", 20),
+        Cost(2.0, 0.01, "pressures", 20, sweep_point=0.002),
         short_help="Proportioning, braking efficiency, first lockup.",
         help="Proportioning, braking coefficients, efficiency and first lockup (Gillespie 3-21…3-33).",
         example="vdyn brake-efficiency vehicles/gillespie-brake-example.toml --pressures 100:700:100psi --mu 0.81",
+        batch=_brake_efficiency_batch,
     ),
     "understeer": Calculator(
         _understeer,

@@ -144,3 +144,89 @@ def brake_efficiency(vehicle: Vehicle, *, mu: float | None, pressures: list[floa
         (Column("mu"), mu),
     ]
     return Result("brake-efficiency", vehicle.name, vehicle.source, summary, COLUMNS, rows, notes)
+
+
+def first_roots(xs, ys):
+    """:func:`vdyn.physics.braking.first_root_piecewise_linear` of each row of ``ys`` (points,
+    breakpoints) at once: the first root per row, NaN where a row never reaches 0."""
+    xs = np.asarray(xs, dtype=float)
+    ys = np.asarray(ys, dtype=float)
+    below = ys <= 0
+    i = np.where(below[:, 0], 1, np.argmax(below, axis=1))
+    i = np.where(i == 0, 1, i)
+    rows = np.arange(ys.shape[0])
+    x0, x1, y0, y1 = xs[i - 1], xs[i], ys[rows, i - 1], ys[rows, i]
+    with np.errstate(all="ignore"):
+        root = x0 + y0 * (x1 - x0) / (y0 - y1)
+    return np.where(below[:, 0], xs[0], np.where(below.any(axis=1), root, np.nan))
+
+
+def brake_efficiency_batch(vehicle: Vehicle, points: int, *, mu: float | None, pressures: list[float]):
+    """:func:`brake_efficiency` of every point of a sweep at once (:mod:`vdyn.batch`): the
+    vehicle's swept values are arrays of shape (points, 1); the same equations and notes."""
+    from vdyn.batch import BatchResult
+
+    require(vehicle, "brake-efficiency", NEEDS, mu=mu)
+    mu = vehicle.road_mu if mu is None else mu
+    assert mu is not None
+    car = vehicle
+    brakes = BrakeSystem(vehicle)
+
+    def grid(x, width: int) -> np.ndarray:
+        return np.broadcast_to(np.asarray(x, dtype=float), (points, width))
+
+    p = np.asarray(pressures, dtype=float)
+    n = p.size
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rear_p, ff, fr = (grid(x, n) for x in brakes.forces(p))
+        decel = phys.deceleration_g(ff, fr, car.weight)
+        decel_si = grid(phys.deceleration(ff, fr, car.mass), n)
+        wf, wr = (
+            grid(x, n)
+            for x in phys.braking_axle_loads(
+                car.front.static_load, car.rear.static_load, car.cg_height, car.wheelbase, decel
+            )
+        )
+        mu_f = np.where(wf > 0, ff / wf, np.nan)
+        mu_r = np.where(wr > 0, fr / wr, np.nan)
+        eff = grid(phys.braking_efficiency(decel, mu_f, mu_r), n)
+    lifted = wr <= 0
+    notes: list[tuple[object, str]] = [
+        (
+            lifted.any(axis=1),
+            "the rear wheels lift at the highest pressures (the car would pitch over): "
+            "loads, braking coefficients and efficiency are left empty there",
+        )
+    ]
+    rows = [grid(p, n), rear_p, ff, fr, decel_si] + [np.where(lifted, np.nan, x) for x in (wf, wr, mu_f, mu_r, eff)]
+
+    xs = np.asarray(brakes.breakpoints())
+    _, bf, br = brakes.forces(xs)
+    margin_f, margin_r = phys.lockup_margins(
+        bf, br, car.front.static_load, car.rear.static_load, car.cg_height, car.wheelbase, mu
+    )
+    p_front = first_roots(xs, grid(margin_f, xs.size))
+    p_rear = first_roots(xs, grid(margin_r, xs.size))
+    none = np.isnan(p_front) & np.isnan(p_rear)
+    notes.append((none, "no axle locks at any pressure"))
+    p_lock = np.fmin(p_front, p_rear)
+    both = ~np.isnan(p_front) & ~np.isnan(p_rear) & (np.abs(p_front - p_rear) <= 1e-9 * np.maximum(p_lock, 1.0))
+    axle = [
+        None if nothing else "both" if b else "front" if lock == front else "rear"
+        for nothing, b, lock, front in zip(none.tolist(), both.tolist(), p_lock.tolist(), p_front.tolist(), strict=True)
+    ]
+    with np.errstate(all="ignore"):
+        _, lf, lr = brakes.forces(p_lock[:, None])
+        d = grid(phys.deceleration_g(lf, lr, car.weight), 1).ravel()
+        decel_lock = grid(phys.deceleration(lf, lr, car.mass), 1).ravel()
+        eff_lock = d / grid(mu, 1).ravel()
+    ideal = phys.ideal_front_share(car.front.static_load, car.rear.static_load, car.cg_height, car.wheelbase, mu)
+    summary = [
+        (Column("first_lockup_axle", "text"), axle),
+        (Column("lockup_pressure", "pressure"), p_lock),
+        (Column("lockup_deceleration", "acceleration"), decel_lock),
+        (Column("efficiency_at_lockup", "percent"), eff_lock),
+        (Column("ideal_front_share"), grid(ideal, 1).ravel()),
+        (Column("mu"), grid(mu, 1).ravel()),
+    ]
+    return BatchResult("brake-efficiency", vehicle.name, vehicle.source, points, summary, COLUMNS, rows, n, notes)
