@@ -136,6 +136,12 @@ def _understeer():
     return understeer
 
 
+def _understeer_batch():
+    from vdyn.calculators.understeer import understeer_batch
+
+    return understeer_batch
+
+
 def _handling_diagram():
     from vdyn.calculators.handling import handling_diagram
 
@@ -201,12 +207,13 @@ CALCULATORS: dict[str, Calculator] = {
                 help="Lateral acceleration for the load-transfer term, 0 to 3 g (bare numbers g).",
             ),
         },
-        Cost(2.0, 0.01, "speeds", 21),
+        Cost(2.0, 0.01, "speeds", 21, sweep_point=0.002),
         short_help="Linear cornering: understeer gradient and budget.",
         help="Linear steady-state cornering: understeer gradient and its budget, speeds, gains (Gillespie ch. 6).",
         example="vdyn understeer vehicles/bma4723-course-car.toml vehicles/saab-9-3.toml --radius 220 "
         "--speeds 0:150:10",
         plot=True,
+        batch=_understeer_batch,
     ),
     "handling-diagram": Calculator(
         _handling_diagram,

@@ -180,3 +180,140 @@ def understeer(vehicle: Vehicle, *, radius: float, speeds: list[float], ay: floa
     return Result(
         "understeer", setup.vehicle.name, setup.vehicle.source, summary, COLUMNS, rows, setup.notes, side_by_side=True
     )
+
+
+def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: list[float], ay: float):
+    """:func:`understeer` of every point of a sweep at once (:mod:`vdyn.batch`): the vehicle's
+    swept values are arrays of shape (points, 1); the same budget, rows and notes.
+
+    Covers tyres whose cornering stiffness does not depend on load (no load-transfer term)
+    and no .tir file; otherwise None, and the sweep runs point by point.
+    """
+    from vdyn.batch import BatchResult
+    from vdyn.physics import loads
+
+    require(vehicle, "understeer", NEEDS)
+    setup = CorneringSetup(vehicle)
+    s = setup.suspension
+    tires = (setup.front, setup.rear)
+    if any(t.tir_tire is not None or t.table is not None or t.model_name in ("table", "tir") for t in tires):
+        return None
+
+    def grid(x) -> np.ndarray:
+        return np.broadcast_to(np.asarray(x, dtype=float), (points, 1))
+
+    wf, wr = setup.front_load, setup.rear_load
+    cf, cr = grid(setup.front.stiffness(grid(wf) / 2)), grid(setup.rear.stiffness(grid(wr) / 2))
+    if not (np.all(cf > 0) and np.all(cr > 0)):
+        return None  # the per-point path names the first point whose stiffness is not positive
+    notes: list[tuple[object, str]] = []
+    absent = any(v is None for v in (setup.cg_height, s.front_roll_stiffness, s.rear_roll_stiffness))
+    if absent:
+        roll, phi, no_roll = None, 0.0, np.ones(points, dtype=bool)
+    else:
+        with np.errstate(all="ignore"):
+            g = grid(loads.roll_gradient(setup.weight, setup.h1, s.front_roll_stiffness, s.rear_roll_stiffness))
+        no_roll = ~np.isfinite(g).ravel()
+        notes.append((no_roll, "roll stiffness is less than W·h1: the body has no steady roll angle"))
+        roll, phi = np.where(np.isfinite(g), g, np.nan), np.where(np.isfinite(g), g, 0.0)
+    uses_roll = any(
+        v != 0 for v in (s.front_roll_steer, s.rear_roll_steer, s.front_camber_per_roll, s.rear_camber_per_roll)
+    )
+    if uses_roll:
+        notes.append(
+            (no_roll, "roll steer / camber terms are 0: the roll gradient needs mass.cg_height and both roll stiffnesses")
+        )
+    k_at: object = 0.0
+    if setup.front.pneumatic_trail:
+        if setup.steering_stiffness is None:
+            notes.append((True, "aligning-torque term is 0: it needs steering.stiffness"))
+        else:
+            k_at = phys.gradient_aligning_torque(wf, setup.front.pneumatic_trail, setup.steering_stiffness)
+    front = {
+        "tires": phys.gradient_tires(wf, 0.0, 2 * cf, 1.0),
+        "camber": phys.gradient_camber(setup.front.camber_stiffness / cf, 0.0, s.front_camber_per_roll, 0.0, phi),
+        "roll_steer": phys.gradient_roll_steer(s.front_roll_steer, 0.0, phi),
+        "load_transfer": 0.0,
+        "compliance_steer": phys.gradient_compliance_steer(s.front_compliance_steer, 0.0, wf, 0.0),
+        "aligning_torque": k_at,
+    }
+    rear = {
+        "tires": -phys.gradient_tires(0.0, wr, 1.0, 2 * cr),
+        "camber": -phys.gradient_camber(0.0, setup.rear.camber_stiffness / cr, 0.0, s.rear_camber_per_roll, phi),
+        "roll_steer": -phys.gradient_roll_steer(0.0, s.rear_roll_steer, phi),
+        "load_transfer": 0.0,
+        "compliance_steer": -phys.gradient_compliance_steer(0.0, s.rear_compliance_steer, 0.0, wr),
+        "aligning_torque": 0.0,
+    }
+    front = {k: grid(v) for k, v in front.items()}
+    rear = {k: grid(v) for k, v in rear.items()}
+    terms = {k: front[k] - rear[k] for k in front}
+    d_front, d_rear = sum(front.values()), sum(rear.values())  # phys.axle_compliance, per point
+    k = d_front - d_rear
+    L = setup.wheelbase
+    neutral = np.abs(k) < NEUTRAL_TOLERANCE
+    steer_class = np.where(neutral, "neutral", np.where(k > 0, "understeer", "oversteer")).ravel().tolist()
+    k_class = np.where(neutral, 0.0, k)
+    with np.errstate(all="ignore"):
+        v_char = np.where(k_class > 0, np.sqrt(L / k_class), np.nan)
+        v_crit = np.where(k_class < 0, np.sqrt(-L / k_class), np.nan)
+        positive = (d_front > 0) & (d_rear > 0)
+        c_front = wf / (phys.G0 * d_front)
+        c_rear = wr / (phys.G0 * d_rear)
+        e = np.where(positive, phys.neutral_steer_point_behind_cg(setup.a, setup.b, c_front, c_rear), np.nan)
+        margin = np.where(positive, e / (setup.a + setup.b), np.nan)
+    notes.append(
+        (~positive.ravel(), "static margin is empty: an axle's effective cornering compliance is not positive")
+    )
+
+    v = np.asarray(speeds, dtype=float)
+    n = v.size
+    ay_rows = v**2 / radius
+    a_gain = np.broadcast_to(phys.lateral_acceleration_gain(v, L, k), (points, n))
+    r_gain = np.broadcast_to(phys.yaw_velocity_gain(v, L, k), (points, n))
+    steer = np.broadcast_to(phys.steer_angle(L, radius, k, ay_rows), (points, n))
+    ratio = setup.vehicle.steering_ratio
+    notes.append(
+        (~np.isfinite(a_gain).all(axis=1), "gains are empty at and above the critical speed (no stable steady state)")
+    )
+    rows = [
+        np.broadcast_to(v, (points, n)),
+        steer,
+        np.broadcast_to(np.asarray(L / radius, dtype=float), (points, n)),
+        np.broadcast_to(ay_rows, (points, n)),
+        np.where(np.isfinite(a_gain), a_gain, np.nan),
+        np.where(np.isfinite(r_gain), r_gain, np.nan),
+        np.broadcast_to(phys.sideslip_angle(v, radius, setup.b, d_rear), (points, n)),
+    ]
+    if ratio is None:
+        rows += [np.full((points, n), np.nan)] * 2
+    else:
+        rows += [ratio * steer, np.where(np.isfinite(a_gain), a_gain, np.nan) / ratio]
+    if setup.front_track is not None:
+        inner, outer = phys.ackermann_wheel_angles(L, radius, setup.front_track)
+    else:
+        inner = outer = np.nan
+        notes.append((True, "Ackermann wheel angles need geometry.front_track"))
+
+    def summary_value(x) -> np.ndarray:
+        return grid(np.nan if x is None else x).ravel()
+
+    summary = [
+        (Column("understeer_gradient", "gradient"), summary_value(k)),
+        (Column("steer_class", "text"), steer_class),
+        (Column("characteristic_speed", "speed"), summary_value(v_char)),
+        (Column("critical_speed", "speed"), summary_value(v_crit)),
+        (Column("static_margin"), summary_value(margin)),
+        (Column("neutral_steer_point_behind_cg", "length"), summary_value(e)),
+        (Column("front_cornering_stiffness", "cornering_stiffness"), summary_value(cf)),
+        (Column("rear_cornering_stiffness", "cornering_stiffness"), summary_value(cr)),
+        *[(Column(f"gradient_{name}", "gradient"), summary_value(value)) for name, value in terms.items()],
+        (Column("roll_gradient", "gradient"), summary_value(roll)),
+        (Column("radius", "length"), summary_value(radius)),
+        (Column("ackermann_inner_angle", "angle"), summary_value(inner)),
+        (Column("ackermann_outer_angle", "angle"), summary_value(outer)),
+        (Column("handwheel_understeer_gradient", "gradient"), summary_value(None if ratio is None else ratio * k)),
+    ]
+    if ratio is None:
+        notes.append((True, "handwheel angle and steering sensitivity need steering.ratio"))
+    return BatchResult("understeer", vehicle.name, vehicle.source, points, summary, COLUMNS, rows, n, notes)
