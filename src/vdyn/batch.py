@@ -293,6 +293,11 @@ def writable(r: BatchResult) -> bool:
     return all("\0" not in t for t in _texts(r)) and all(k in NUMERIC_KINDS or k == "text" for k in kinds)
 
 
+def _varies(rows: np.ndarray) -> bool:
+    """A row column that differs between points: shape (points, rows), not (rows,) or (1, rows)."""
+    return rows.ndim == 2 and rows.shape[0] > 1
+
+
 def csv_chunks(r: BatchResult, units: str, many: bool):
     """(header, text) per chunk of points: the rows of :func:`vdyn.render.write_csv`."""
     cols = [c for c, _ in r.context] + r.columns
@@ -312,8 +317,10 @@ def csv_chunks(r: BatchResult, units: str, many: bool):
                 _cell(t, [x for x in v[start:stop] for _ in range(r.nrows)], c, units, "csv")
         for j, (c, v) in enumerate(zip(r.columns, r.rows, strict=True)):
             t.text("," if j or context else "")
-            if isinstance(v, np.ndarray):
+            if isinstance(v, np.ndarray) and _varies(v):
                 _cell(t, np.broadcast_to(v, (r.points, r.nrows))[start:stop].ravel(), c, units, "csv")
+            elif isinstance(v, np.ndarray):  # the same numbers at every point: written once
+                t.cells(np.tile(number_cells(np.broadcast_to(v.ravel(), (r.nrows,)), c, units, "csv"), (stop - start, 1)))
             else:  # the same texts at every point
                 t.cells(np.tile(text_cells(list(v), "csv"), (stop - start, 1)))
         t.text("\n")
@@ -338,8 +345,10 @@ def json_chunks(r: BatchResult, units: str):
         t.text(("" if first else ", ") + _dumps(c.key(units)) + ": ")
         if row is None:
             _cell(t, v[start:stop], c, units, "json")
-        elif isinstance(v, np.ndarray):
+        elif isinstance(v, np.ndarray) and _varies(v):
             _cell(t, np.broadcast_to(v, (r.points, r.nrows))[start:stop, row], c, units, "json")
+        elif isinstance(v, np.ndarray):  # the same number at every point: written once
+            t.cells(np.tile(number_cells(np.broadcast_to(v.ravel(), (r.nrows,))[row : row + 1], c, units, "json"), (stop - start, 1)))
         else:
             t.text(_NULL["json"] if v[row] is None else _dumps(v[row]))
 

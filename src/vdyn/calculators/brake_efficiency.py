@@ -175,30 +175,29 @@ def brake_efficiency_batch(vehicle: Vehicle, points: int, *, mu: float | None, p
     def grid(x, width: int) -> np.ndarray:
         return np.broadcast_to(np.asarray(x, dtype=float), (points, width))
 
+    # rows keep their natural shape: (pressures,) where no swept value enters, else (points, pressures)
     p = np.asarray(pressures, dtype=float)
     n = p.size
     with np.errstate(divide="ignore", invalid="ignore"):
-        rear_p, ff, fr = (grid(x, n) for x in brakes.forces(p))
+        rear_p, ff, fr = brakes.forces(p)
         decel = phys.deceleration_g(ff, fr, car.weight)
-        decel_si = grid(phys.deceleration(ff, fr, car.mass), n)
-        wf, wr = (
-            grid(x, n)
-            for x in phys.braking_axle_loads(
-                car.front.static_load, car.rear.static_load, car.cg_height, car.wheelbase, decel
-            )
+        decel_si = phys.deceleration(ff, fr, car.mass)
+        wf, wr = phys.braking_axle_loads(
+            car.front.static_load, car.rear.static_load, car.cg_height, car.wheelbase, decel
         )
         mu_f = np.where(wf > 0, ff / wf, np.nan)
         mu_r = np.where(wr > 0, fr / wr, np.nan)
-        eff = grid(phys.braking_efficiency(decel, mu_f, mu_r), n)
-    lifted = wr <= 0
+        eff = phys.braking_efficiency(decel, mu_f, mu_r)
+    lifted = np.asarray(wr <= 0)
     notes: list[tuple[object, str]] = [
         (
-            lifted.any(axis=1),
+            lifted.any(axis=-1),
             "the rear wheels lift at the highest pressures (the car would pitch over): "
             "loads, braking coefficients and efficiency are left empty there",
         )
     ]
-    rows = [grid(p, n), rear_p, ff, fr, decel_si] + [np.where(lifted, np.nan, x) for x in (wf, wr, mu_f, mu_r, eff)]
+    rows = [p, rear_p, ff, fr, decel_si] + [np.where(lifted, np.nan, x) for x in (wf, wr, mu_f, mu_r, eff)]
+    rows = [np.asarray(r, dtype=float) * np.ones(n) for r in rows]  # a value the same at every pressure
 
     xs = np.asarray(brakes.breakpoints())
     _, bf, br = brakes.forces(xs)

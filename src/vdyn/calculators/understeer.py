@@ -245,8 +245,6 @@ def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: li
         "compliance_steer": -phys.gradient_compliance_steer(0.0, s.rear_compliance_steer, 0.0, wr),
         "aligning_torque": 0.0,
     }
-    front = {k: grid(v) for k, v in front.items()}
-    rear = {k: grid(v) for k, v in rear.items()}
     terms = {k: front[k] - rear[k] for k in front}
     d_front, d_rear = sum(front.values()), sum(rear.values())  # phys.axle_compliance, per point
     k = d_front - d_rear
@@ -269,24 +267,25 @@ def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: li
     v = np.asarray(speeds, dtype=float)
     n = v.size
     ay_rows = v**2 / radius
-    a_gain = np.broadcast_to(phys.lateral_acceleration_gain(v, L, k), (points, n))
-    r_gain = np.broadcast_to(phys.yaw_velocity_gain(v, L, k), (points, n))
-    steer = np.broadcast_to(phys.steer_angle(L, radius, k, ay_rows), (points, n))
+    # rows keep their natural shape: (speeds,) where no swept value enters, else (points, speeds)
+    a_gain = phys.lateral_acceleration_gain(v, L, k) * np.ones(n)
+    r_gain = phys.yaw_velocity_gain(v, L, k) * np.ones(n)
+    steer = phys.steer_angle(L, radius, k, ay_rows) * np.ones(n)
     ratio = setup.vehicle.steering_ratio
     notes.append(
-        (~np.isfinite(a_gain).all(axis=1), "gains are empty at and above the critical speed (no stable steady state)")
+        (~np.isfinite(a_gain).all(axis=-1), "gains are empty at and above the critical speed (no stable steady state)")
     )
     rows = [
-        np.broadcast_to(v, (points, n)),
+        v,
         steer,
-        np.broadcast_to(np.asarray(L / radius, dtype=float), (points, n)),
-        np.broadcast_to(ay_rows, (points, n)),
+        np.asarray(L / radius, dtype=float) * np.ones(n),
+        ay_rows,
         np.where(np.isfinite(a_gain), a_gain, np.nan),
         np.where(np.isfinite(r_gain), r_gain, np.nan),
-        np.broadcast_to(phys.sideslip_angle(v, radius, setup.b, d_rear), (points, n)),
+        phys.sideslip_angle(v, radius, setup.b, d_rear) * np.ones(n),
     ]
     if ratio is None:
-        rows += [np.full((points, n), np.nan)] * 2
+        rows += [np.full(n, np.nan)] * 2
     else:
         rows += [ratio * steer, np.where(np.isfinite(a_gain), a_gain, np.nan) / ratio]
     if setup.front_track is not None:
