@@ -290,7 +290,19 @@ def writable(r: BatchResult) -> bool:
     """Every text of the result can be written by these writers (none holds a NUL character)
     and every column is numbers or text."""
     kinds = [c.kind for c in r.columns] + [c.kind for c, _ in r.summary + r.context]
-    return all("\0" not in t for t in _texts(r)) and all(k in NUMERIC_KINDS or k == "text" for k in kinds)
+    sized = all(len(v) == r.points for _, v in r.summary + r.context if isinstance(v, list | tuple))
+    return (
+        sized
+        and all("\0" not in t for t in _texts(r))
+        and all(k in NUMERIC_KINDS or k == "text" for k in kinds)
+    )
+
+
+def _point_cells(c: Column, v: Any, start: int, stop: int, units: str, style: str) -> np.ndarray:
+    """The cells of one value per point (a context or summary column) for points start:stop."""
+    if c.kind in NUMERIC_KINDS:
+        return number_cells(v[start:stop], c, units, style)
+    return text_cells(list(v[start:stop]), style)
 
 
 def _varies(rows: np.ndarray) -> bool:
@@ -311,10 +323,7 @@ def csv_chunks(r: BatchResult, units: str, many: bool):
         t.text(name)
         for j, (c, v) in enumerate(context):
             t.text("," if j else "")
-            if isinstance(v, np.ndarray):
-                _cell(t, np.repeat(v[start:stop], r.nrows), c, units, "csv")
-            else:
-                _cell(t, [x for x in v[start:stop] for _ in range(r.nrows)], c, units, "csv")
+            t.cells(np.repeat(_point_cells(c, v, start, stop, units, "csv"), r.nrows, axis=0))
         for j, (c, v) in enumerate(zip(r.columns, r.rows, strict=True)):
             t.text("," if j or context else "")
             if isinstance(v, np.ndarray) and _varies(v):
@@ -344,7 +353,7 @@ def json_chunks(r: BatchResult, units: str):
     def put(t: Lines, c: Column, v: Any, start: int, stop: int, first: bool, row: int | None = None) -> None:
         t.text(("" if first else ", ") + _dumps(c.key(units)) + ": ")
         if row is None:
-            _cell(t, v[start:stop], c, units, "json")
+            t.cells(v)  # the column's cells for these points
         elif isinstance(v, np.ndarray) and _varies(v):
             _cell(t, np.broadcast_to(v, (r.points, r.nrows))[start:stop, row], c, units, "json")
         elif isinstance(v, np.ndarray):  # the same number at every point: written once
@@ -356,12 +365,13 @@ def json_chunks(r: BatchResult, units: str):
         stop = min(start + per, r.points)
         t = Lines(stop - start)
         t.text(head)
+        here = [(c, _point_cells(c, v, start, stop, units, "json")) for c, v in context]
         for j, (c, v) in enumerate(summary):
-            put(t, c, v, start, stop, j == 0)
+            put(t, c, _point_cells(c, v, start, stop, units, "json"), start, stop, j == 0)
         t.text('}, "rows": [')
         for row in range(r.nrows):
             t.text(", {" if row else "{")
-            for j, (c, v) in enumerate(context):
+            for j, (c, v) in enumerate(here):
                 put(t, c, v, start, stop, j == 0)
             for j, (c, v) in enumerate(zip(r.columns, r.rows, strict=True)):
                 put(t, c, v, start, stop, j == 0 and not context, row)
@@ -369,7 +379,7 @@ def json_chunks(r: BatchResult, units: str):
         t.text("]")
         if context:
             t.text(', "sweep": {')
-            for j, (c, v) in enumerate(context):
+            for j, (c, v) in enumerate(here):
                 put(t, c, v, start, stop, j == 0)
             t.text("}")
         t.text(', "notes": ')

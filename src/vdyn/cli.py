@@ -217,7 +217,7 @@ def _batch(command: str, prepared, kwargs: dict[str, Any], fmt: str, units: str)
     """
     import warnings
 
-    from vdyn.batch import unique_keys
+    from vdyn.batch import unique_keys, writable
     from vdyn.commands import CALCULATORS, precheck
     from vdyn.sweep import batch_context
     from vdyn.vehicle import Vehicle
@@ -235,7 +235,7 @@ def _batch(command: str, prepared, kwargs: dict[str, Any], fmt: str, units: str)
     if result is None:
         return None
     result.context = batch_context(prepared.keys, prepared.grid())
-    if fmt == "json" and not unique_keys(result, units):
+    if not writable(result) or fmt == "json" and not unique_keys(result, units):
         return None
     return result
 

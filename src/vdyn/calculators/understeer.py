@@ -203,7 +203,8 @@ def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: li
         return np.broadcast_to(np.asarray(x, dtype=float), (points, 1))
 
     wf, wr = setup.front_load, setup.rear_load
-    cf, cr = grid(setup.front.stiffness(grid(wf) / 2)), grid(setup.rear.stiffness(grid(wr) / 2))
+    cf = np.asarray(setup.front.stiffness(np.asarray(wf, dtype=float) / 2), dtype=float)
+    cr = np.asarray(setup.rear.stiffness(np.asarray(wr, dtype=float) / 2), dtype=float)
     if not (np.all(cf > 0) and np.all(cr > 0)):
         return None  # the per-point path names the first point whose stiffness is not positive
     notes: list[tuple[object, str]] = []
@@ -250,7 +251,8 @@ def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: li
     k = d_front - d_rear
     L = setup.wheelbase
     neutral = np.abs(k) < NEUTRAL_TOLERANCE
-    steer_class = np.where(neutral, "neutral", np.where(k > 0, "understeer", "oversteer")).ravel().tolist()
+    steer_class = grid(np.where(neutral, 0.0, np.where(k > 0, 1.0, -1.0))).ravel().tolist()
+    steer_class = [("oversteer", "neutral", "understeer")[int(c) + 1] for c in steer_class]
     k_class = np.where(neutral, 0.0, k)
     with np.errstate(all="ignore"):
         v_char = np.where(k_class > 0, np.sqrt(L / k_class), np.nan)
