@@ -1,0 +1,198 @@
+"""Sweeps evaluated as arrays (vdyn.batch) and validated once (corner validation): the same
+text, notes, messages and exit status as the per-point path."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from tests.conftest import VEHICLES, cli
+from vdyn import commands
+from vdyn.spec import loader
+
+RWD = str(VEHICLES / "gillespie-rwd-sedan.toml")
+BRAKE = str(VEHICLES / "gillespie-brake-example.toml")
+SAAB = str(VEHICLES / "saab-9-3.toml")
+TME = str(VEHICLES / "tme102-problem3.toml")
+
+
+def _no_batch(monkeypatch, command: str) -> None:
+    calculator = commands.CALCULATORS[command]
+    monkeypatch.setitem(commands.CALCULATORS, command, dataclasses.replace(calculator, batch=None))
+
+
+def three_ways(monkeypatch, *args: str):
+    """(code, stdout, stderr) of the array path, of the points built from the validated corners,
+    and of the path that validates every point (the one before sweeps were evaluated as arrays)."""
+    batch = cli(*args)[:3]
+    with monkeypatch.context() as m:
+        _no_batch(m, args[0])
+        points = cli(*args)[:3]
+        m.setattr(loader, "prepare_sweep", lambda *a, **k: None)
+        every = cli(*args)[:3]
+    return batch, points, every
+
+
+CASES = {
+    "traction, one axis": ("traction", RWD, "--sweep", "road.mu=0.1:1.0:0.01"),
+    "traction, two axes, empty cells": (
+        "traction",
+        RWD,
+        "--sweep",
+        "road.mu=1:3:0.25",
+        "--sweep",
+        "mass.cg_height=0.5:1.5:0.25",
+    ),
+    "traction, a unit": ("traction", RWD, "--sweep", "mass.cg_height=15:25:0.5 in"),
+    "traction, two specs": ("traction", RWD, str(VEHICLES / "bma4723-fwd-car.toml"), "--sweep", "road.mu=0.5:1:0.1"),
+    "brake-efficiency, notes and empty cells": (
+        "brake-efficiency",
+        BRAKE,
+        "--sweep",
+        "road.mu=0.1:1.5:0.1",
+        "--sweep",
+        "mass.cg_height=0.3:0.9:0.1",
+        "--pressures",
+        "0:30000:1000",
+    ),
+    "brake-efficiency, a unit": ("brake-efficiency", BRAKE, "--sweep", "mass.cg_height=10:30:1in", "--mu", "0.8"),
+    "understeer, notes": ("understeer", SAAB, "--sweep", "road.mu=0.3:0.8:0.05"),
+    "understeer, critical speed": (
+        "understeer",
+        TME,
+        "--sweep",
+        "geometry.wheelbase=2:3:0.1",
+        "--sweep",
+        "mass.cg_height=15:25:5in",
+        "--speeds",
+        "0:400:20",
+    ),
+    "understeer, load-dependent tyres (point by point)": (
+        "understeer",
+        str(VEHICLES / "bma4723-course-car.toml"),
+        "--sweep",
+        "mass.cg_height=0.4:0.6:0.05",
+    ),
+}
+
+
+@pytest.mark.parametrize("units", ["si", "us"])
+@pytest.mark.parametrize("fmt", ["csv", "json"])
+@pytest.mark.parametrize("case", list(CASES))
+def test_array_path_writes_what_the_per_point_path_writes(monkeypatch, case, fmt, units):
+    batch, points, every = three_ways(monkeypatch, *CASES[case], "-f", fmt, "--units", units)
+    assert batch[0] == 0 and batch[1]
+    assert batch == points == every
+
+
+def test_notes_once_and_empty_cells_as_today(monkeypatch):
+    (code, out, err), _, _ = three_ways(monkeypatch, *CASES["brake-efficiency, notes and empty cells"], "-f", "csv")
+    assert code == 0 and err.count("the rear wheels lift") == 1
+    assert ",,,,," in out  # loads, braking coefficients and efficiency left empty where the rear wheels lift
+
+
+def test_a_swept_value_out_of_range_gives_todays_message(monkeypatch):
+    args = ("traction", RWD, "--sweep", "road.mu=0.1:3.5:0.5", "-f", "csv")
+    batch, points, every = three_ways(monkeypatch, *args)
+    assert batch == points == every
+    code, out, err = batch
+    assert code == 2 and out.count("\n") == 1 + 6 * 5  # the points before the first bad one
+    assert err == f"{RWD}: road.mu: out of range (given 3.1, expected a plain number >= 0.01 and <= 3)\n"
+
+
+def test_a_cross_key_rule_broken_inside_the_grid_is_reported_as_today(monkeypatch):
+    args = ("traction", RWD, "--sweep", "mass.cg_height=2:3:0.25", "-f", "json")
+    batch, points, every = three_ways(monkeypatch, *args)
+    assert batch == points == every and batch[0] == 2
+    assert "mass.cg_height: not below the wheelbase" in batch[2]
+
+
+def test_the_array_path_validates_the_corners_only(monkeypatch):
+    calls = []
+    validate = loader.validate_data
+    monkeypatch.setattr(loader, "validate_data", lambda *a: calls.append(1) or validate(*a))
+
+    def forbidden():
+        raise AssertionError("the per-point calculator ran")
+
+    monkeypatch.setitem(
+        commands.CALCULATORS, "traction", dataclasses.replace(commands.CALCULATORS["traction"], load=forbidden)
+    )
+    code, out, _, _ = cli(
+        "traction", RWD, "--sweep", "road.mu=0.1:1:0.001", "--sweep", "mass.cg_height=0.4:0.6:0.01", "-f", "csv"
+    )
+    assert code == 0 and out.count("\n") == 1 + 901 * 21 * 5
+    assert len(calls) == 4  # the four corners of a 901 x 21 grid
+
+
+def test_points_are_not_validated_one_by_one_without_a_batch_form(monkeypatch):
+    calls = []
+    validate = loader.validate_data
+    monkeypatch.setattr(loader, "validate_data", lambda *a: calls.append(1) or validate(*a))
+    _no_batch(monkeypatch, "traction")
+    code, out, _, _ = cli("traction", RWD, "--sweep", "road.mu=0.1:1:0.01", "-f", "table")
+    assert code == 0 and len(calls) == 2
+
+
+def test_corners_are_each_axis_smallest_and_largest_value():
+    from vdyn.sweep import corner_indices
+
+    assert corner_indices([[0.3, 0.1, 0.9], [5.0]]) == [(1, 0), (2, 0)]
+    assert len(corner_indices([[1.0, 2.0], [1.0, 2.0, 3.0], [4.0, 5.0]])) == 8
+
+
+def test_a_grid_whose_corners_validate_has_a_valid_interior():
+    """The spec's rules are monotone in each value (sweep.corner_indices): every point of a
+    grid over cg_height < wheelbase and the axle loads validates when its corners do."""
+    from vdyn.sweep import sweep_axes
+
+    axes = sweep_axes(["mass.cg_height=0.5:2.5:0.5", "geometry.wheelbase=2.6:3.4:0.4", "mass.rear_axle_load=1000:9000:4000"])
+    prepared = loader.prepare_sweep(RWD, [], axes)
+    assert prepared is not None and prepared.points == 5 * 3 * 3
+    base = loader.apply_overrides(loader.parse_toml(loader.read_source(RWD), RWD), [], RWD)
+    import copy
+    import itertools
+
+    for combo in itertools.product(*([(key, v) for v in values] for key, values in axes)):
+        spec = loader.validate_data(loader.apply_values(copy.deepcopy(base), list(combo), RWD), RWD)
+        built = prepared.spec_with([v for _, v in combo])
+        assert built == spec
+    # a corner beyond the rule: no shortcut, every point is validated as before
+    assert loader.prepare_sweep(RWD, [], sweep_axes(["mass.cg_height=0.5:3:0.5"])) is None
+
+
+def test_unit_strings_convert_as_validation_does():
+    from vdyn.sweep import sweep_axes
+
+    prepared = loader.prepare_sweep(RWD, [], sweep_axes(["mass.cg_height=15:25:0.1 in"]))
+    assert prepared is not None
+    assert prepared.si[0][0] == 15 * 0.0254 and math.isclose(prepared.si[0][-1], 25 * 0.0254)
+
+
+def test_numbers_written_as_python_writes_them():
+    from vdyn.batch import repr_bytes
+
+    rng = np.random.default_rng(11)
+    x = np.concatenate(
+        [
+            rng.standard_normal(20_000) * 10.0 ** rng.integers(-25, 25, 20_000),
+            rng.integers(-(10**7), 10**7, 2000).astype(float),
+            np.round(rng.random(2000) * 100, 2),
+            [0.0, -0.0, 1e-300, -5e-324, 1.7e308, 1e16, 9.999995e15, 99999.95, 1e-5, 1e-4, 2.5, 1234565.0, 0.1234565],
+        ]
+    )
+    rows = repr_bytes(x)
+    assert [bytes(r[r != 0]).decode() for r in rows] == [repr(float(f"{v:.6g}") + 0.0) for v in x.tolist()]
+
+
+def test_work_budget_counts_sweep_points_on_the_array_path():
+    kwargs = commands.parse_options("traction", {})
+    commands.check_work("traction", kwargs, 90_001, batch=True)
+    with pytest.raises(commands.OptionError, match="too much work"):
+        commands.check_work("traction", kwargs, 90_001, batch=False)
+    huge = commands.parse_options("brake-efficiency", {"pressures": "0:100000:10"})
+    with pytest.raises(commands.OptionError, match="too much work"):
+        commands.check_work("brake-efficiency", huge, 90_001, batch=True)
