@@ -8,8 +8,8 @@ import math
 
 import numpy as np
 import pytest
-
 from tests.conftest import VEHICLES, cli
+
 from vdyn import commands
 from vdyn.spec import loader
 
@@ -149,7 +149,9 @@ def test_a_grid_whose_corners_validate_has_a_valid_interior():
     grid over cg_height < wheelbase and the axle loads validates when its corners do."""
     from vdyn.sweep import sweep_axes
 
-    axes = sweep_axes(["mass.cg_height=0.5:2.5:0.5", "geometry.wheelbase=2.6:3.4:0.4", "mass.rear_axle_load=1000:9000:4000"])
+    axes = sweep_axes(
+        ["mass.cg_height=0.5:2.5:0.5", "geometry.wheelbase=2.6:3.4:0.4", "mass.rear_axle_load=1000:9000:4000"]
+    )
     prepared = loader.prepare_sweep(RWD, [], axes)
     assert prepared is not None and prepared.points == 5 * 3 * 3
     base = loader.apply_overrides(loader.parse_toml(loader.read_source(RWD), RWD), [], RWD)

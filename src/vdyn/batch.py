@@ -67,7 +67,9 @@ class BatchResult:
     def point_notes(self, start: int, stop: int) -> list[list[str]]:
         """The notes of each point in ``start:stop``, in the per-point order."""
         n = stop - start
-        masks = [np.broadcast_to(np.asarray(m, dtype=bool).ravel(), (self.points,))[start:stop] for m, _ in self.note_masks]
+        masks = [
+            np.broadcast_to(np.asarray(m, dtype=bool).ravel(), (self.points,))[start:stop] for m, _ in self.note_masks
+        ]
         if not masks:
             return [[] for _ in range(n)]
         code = np.zeros(n, dtype=np.int64)
@@ -124,12 +126,12 @@ _DIGITS = np.ascontiguousarray(np.vstack([_three(False), _three(True)])).view("V
 _ZERO, _DOT = ord("0"), ord(".")
 
 
-def _layout(e: int) -> tuple[int, list[tuple[str, Any]]]:
+def _layout(e: int) -> tuple[int, list[tuple[Any, ...]]]:
     """The text of a 6-digit mantissa at decimal exponent ``e`` as Python's ``repr`` lays it
     out: (width, parts); a part is ("full"/"strip", first, stop) digits or ("text", literal)."""
     if 0 <= e < 16:
         whole = min(e + 1, 6)
-        parts: list[tuple[str, Any]] = [("full", 0, whole), ("text", "0" * (e + 1 - whole) + ".")]
+        parts: list[tuple[Any, ...]] = [("full", 0, whole), ("text", "0" * (e + 1 - whole) + ".")]
         parts.append(("frac", whole, 6) if whole < 6 else ("text", "0"))
     elif -4 <= e < 0:
         parts = [("text", "0." + "0" * (-e - 1)), ("strip", 0, 6)]
@@ -291,11 +293,7 @@ def writable(r: BatchResult) -> bool:
     and every column is numbers or text."""
     kinds = [c.kind for c in r.columns] + [c.kind for c, _ in r.summary + r.context]
     sized = all(len(v) == r.points for _, v in r.summary + r.context if isinstance(v, list | tuple))
-    return (
-        sized
-        and all("\0" not in t for t in _texts(r))
-        and all(k in NUMERIC_KINDS or k == "text" for k in kinds)
-    )
+    return sized and all("\0" not in t for t in _texts(r)) and all(k in NUMERIC_KINDS or k == "text" for k in kinds)
 
 
 def _point_cells(c: Column, v: Any, start: int, stop: int, units: str, style: str) -> np.ndarray:
@@ -329,7 +327,9 @@ def csv_chunks(r: BatchResult, units: str, many: bool):
             if isinstance(v, np.ndarray) and _varies(v):
                 _cell(t, np.broadcast_to(v, (r.points, r.nrows))[start:stop].ravel(), c, units, "csv")
             elif isinstance(v, np.ndarray):  # the same numbers at every point: written once
-                t.cells(np.tile(number_cells(np.broadcast_to(v.ravel(), (r.nrows,)), c, units, "csv"), (stop - start, 1)))
+                t.cells(
+                    np.tile(number_cells(np.broadcast_to(v.ravel(), (r.nrows,)), c, units, "csv"), (stop - start, 1))
+                )
             else:  # the same texts at every point
                 t.cells(np.tile(text_cells(list(v), "csv"), (stop - start, 1)))
         t.text("\n")
@@ -357,7 +357,12 @@ def json_chunks(r: BatchResult, units: str):
         elif isinstance(v, np.ndarray) and _varies(v):
             _cell(t, np.broadcast_to(v, (r.points, r.nrows))[start:stop, row], c, units, "json")
         elif isinstance(v, np.ndarray):  # the same number at every point: written once
-            t.cells(np.tile(number_cells(np.broadcast_to(v.ravel(), (r.nrows,))[row : row + 1], c, units, "json"), (stop - start, 1)))
+            t.cells(
+                np.tile(
+                    number_cells(np.broadcast_to(v.ravel(), (r.nrows,))[row : row + 1], c, units, "json"),
+                    (stop - start, 1),
+                )
+            )
         else:
             t.text(_NULL["json"] if v[row] is None else _dumps(v[row]))
 

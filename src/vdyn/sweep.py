@@ -29,7 +29,9 @@ def parse_sweep(text: str) -> tuple[str, list[object]]:
     return m["key"], [f"{x:.12g} {unit}" if unit else x for x in numbers]
 
 
-def combinations(sweeps: list[str], axes: list[tuple[str, list[object]]] | None = None) -> list[list[tuple[str, object]]]:
+def combinations(
+    sweeps: list[str], axes: list[tuple[str, list[object]]] | None = None
+) -> list[list[tuple[str, object]]]:
     """The cartesian product of all sweeps, as lists of (key, value) overrides (``axes``: the
     sweeps already parsed by :func:`sweep_axes`)."""
     if not sweeps:

@@ -182,7 +182,7 @@ def traction_batch(vehicle: Vehicle, points: int, *, mu: float | None = None):
             cols[1].append(np.where(ok, f / mass, np.nan))
             cols[2].append(np.where(ok, column(load), np.nan))
             cols[3].append(column(grade))
-    rows = [list(CONFIGURATIONS)] + [np.hstack(c) for c in cols]
+    rows: list[Any] = [list(CONFIGURATIONS)] + [np.hstack(c) for c in cols]
 
     own = own_configuration(vehicle.driveline)
     if own in CONFIGURATIONS:

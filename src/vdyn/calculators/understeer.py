@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from vdyn.calculators.cornering import STIFFNESS, CorneringSetup, tir_notes
@@ -208,6 +210,8 @@ def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: li
     if not (np.all(cf > 0) and np.all(cr > 0)):
         return None  # the per-point path names the first point whose stiffness is not positive
     notes: list[tuple[object, str]] = []
+    roll: Any
+    phi: Any
     absent = any(v is None for v in (setup.cg_height, s.front_roll_stiffness, s.rear_roll_stiffness))
     if absent:
         roll, phi, no_roll = None, 0.0, np.ones(points, dtype=bool)
@@ -222,7 +226,10 @@ def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: li
     )
     if uses_roll:
         notes.append(
-            (no_roll, "roll steer / camber terms are 0: the roll gradient needs mass.cg_height and both roll stiffnesses")
+            (
+                no_roll,
+                "roll steer / camber terms are 0: the roll gradient needs mass.cg_height and both roll stiffnesses",
+            )
         )
     k_at: object = 0.0
     if setup.front.pneumatic_trail:
