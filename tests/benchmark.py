@@ -109,6 +109,25 @@ def main() -> None:
                 [VDYN, "traction", sedan, "--sweep", "road.mu=0.1:1.0:0.0001", "-f", "csv"],
                 "1 s + start",
             ),
+            # sweeps evaluated as arrays (vdyn.batch): >= 10^5 points per second end to end
+            *(
+                (
+                    f"{command} sweep, 90 001 points, {fmt.upper()}",
+                    [VDYN, command, spec, "--sweep", "road.mu=0.1:1.0:0.00001", "-f", fmt],
+                    "1 s + start" if command == "traction" else "",
+                )
+                for command, spec in (
+                    ("traction", sedan),
+                    ("brake-efficiency", str(VEHICLES / "gillespie-brake-example.toml")),
+                    ("understeer", saab),
+                )
+                for fmt in ("csv", "json")
+            ),
+            (
+                "traction sweep, 10^5 points (memory)",
+                [VDYN, "traction", sedan, "--sweep", "road.mu=0.01:1.00999:0.00001", "-f", "csv"],
+                "200 MB",
+            ),
             (
                 "check vehicles/*.toml",
                 [VDYN, "check", *(str(p) for p in sorted(VEHICLES.glob("*.toml"))), "-f", "csv"],
