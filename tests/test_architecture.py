@@ -102,6 +102,15 @@ FORBIDDEN = {
         "pint",
         "typer",
     ),
+    "vdyn.batch": (
+        "vdyn.physics",
+        "vdyn.spec",
+        "vdyn.vehicle",
+        "vdyn.calculators",
+        "vdyn.cli",
+        "vdyn.commands",
+        "pint",
+    ),
     "vdyn.plots": ("vdyn.physics", "vdyn.spec", "vdyn.vehicle", "vdyn.calculators", "vdyn.cli", "typer", "pint"),
 }
 #: imported at module level only by the modules named (anywhere else: inside a function)
