@@ -35,8 +35,9 @@ class BatchResult:
     ``summary`` values and ``context`` values: float arrays of shape (points,) (NaN where the
     per-point value is None) or, for a text column, one value for every point or a sequence of
     (points,) values. ``rows``: one entry per column, a float array (points, rows), or for a
-    text column a sequence of ``rows`` values the same at every point. ``notes``: (mask over
-    points, text) in the order the per-point calculator adds them.
+    text column a sequence of ``rows`` values the same at every point. ``note_masks``: (mask
+    over points, text) in the order the per-point calculator adds them; the text is one text,
+    or a list of each point's text.
     """
 
     command: str
@@ -47,17 +48,28 @@ class BatchResult:
     columns: list[Column]
     rows: list[Any]
     nrows: int
-    note_masks: list[tuple[Any, str]] = field(default_factory=list)
+    note_masks: list[tuple[Any, Any]] = field(default_factory=list)
     context: list[tuple[Column, Any]] = field(default_factory=list)
+
+    def _mask(self, mask: Any) -> np.ndarray:
+        return np.broadcast_to(np.asarray(mask, dtype=bool).ravel(), (self.points,))
 
     @property
     def notes(self) -> list[str]:
-        """Each note once, in the order the per-point results first give it (:func:`vdyn.render.write_notes`)."""
+        """Each note once, in the order the per-point results first give it
+        (:func:`vdyn.render.write_notes`); a list of texts is read where its mask holds."""
         first = []
         for i, (mask, text) in enumerate(self.note_masks):
-            m = np.broadcast_to(np.asarray(mask, dtype=bool).ravel(), (self.points,))
-            if m.any():
-                first.append((int(np.argmax(m)), i, text))
+            m = self._mask(mask)
+            if isinstance(text, str):
+                if m.any():
+                    first.append((int(np.argmax(m)), i, text))
+                continue
+            seen: set[str] = set()
+            for p in np.flatnonzero(m).tolist():
+                if text[p] not in seen:
+                    seen.add(text[p])
+                    first.append((p, i, text[p]))
         out: list[str] = []
         for _, _, text in sorted(first):
             if text not in out:
@@ -67,11 +79,15 @@ class BatchResult:
     def point_notes(self, start: int, stop: int) -> list[list[str]]:
         """The notes of each point in ``start:stop``, in the per-point order."""
         n = stop - start
-        masks = [
-            np.broadcast_to(np.asarray(m, dtype=bool).ravel(), (self.points,))[start:stop] for m, _ in self.note_masks
-        ]
+        masks = [self._mask(m)[start:stop] for m, _ in self.note_masks]
         if not masks:
             return [[] for _ in range(n)]
+        if not all(isinstance(t, str) for _, t in self.note_masks):
+            texts = [t if isinstance(t, str) else t[start:stop] for _, t in self.note_masks]
+            held = [m.tolist() for m in masks]
+            return [
+                [t if isinstance(t, str) else t[j] for t, h in zip(texts, held, strict=True) if h[j]] for j in range(n)
+            ]
         code = np.zeros(n, dtype=np.int64)
         for i, m in enumerate(masks):
             code |= m.astype(np.int64) << i
@@ -279,7 +295,9 @@ def _per_point(value: Any, points: int) -> Any:
 
 
 def _texts(r: BatchResult) -> list[str]:
-    texts = [r.command, r.vehicle, r.source] + [t for _, t in r.note_masks]
+    texts = [r.command, r.vehicle, r.source]
+    for _, t in r.note_masks:
+        texts += [t] if isinstance(t, str) else list(t)
     for _, v in r.summary + r.context:
         texts += [x for x in _per_point(v, 1) if isinstance(x, str)] if not isinstance(v, np.ndarray) else []
     for v in r.rows:
@@ -292,7 +310,9 @@ def writable(r: BatchResult) -> bool:
     """Every text of the result can be written by these writers (none holds a NUL character)
     and every column is numbers or text."""
     kinds = [c.kind for c in r.columns] + [c.kind for c, _ in r.summary + r.context]
-    sized = all(len(v) == r.points for _, v in r.summary + r.context if isinstance(v, list | tuple))
+    sized = all(len(v) == r.points for _, v in r.summary + r.context if isinstance(v, list | tuple)) and all(
+        len(t) == r.points for _, t in r.note_masks if not isinstance(t, str)
+    )
     return sized and all("\0" not in t for t in _texts(r)) and all(k in NUMERIC_KINDS or k == "text" for k in kinds)
 
 
