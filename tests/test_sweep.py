@@ -70,6 +70,14 @@ CASES = {
         "--speeds",
         "0:400:20",
     ),
+    "rollover, a note per point": (
+        "rollover",
+        str(VEHICLES / "rrl-lr314-saloon.toml"),
+        "--sweep",
+        "mass.cg_height=0.3:1.5:0.1",
+        "--speeds",
+        "0:300:20",
+    ),
     "understeer, load-dependent tyres (point by point)": (
         "understeer",
         str(VEHICLES / "bma4723-course-car.toml"),

@@ -517,6 +517,12 @@ def _rollover():
     return rollover
 
 
+def _rollover_batch():
+    from vdyn.calculators.rollover import rollover_batch
+
+    return rollover_batch
+
+
 SIGNED_AY = Bounds(-MAX_ACCELERATION, MAX_ACCELERATION)  # ±3 g
 
 CALCULATORS["steering-torque"] = Calculator(
@@ -596,12 +602,13 @@ CALCULATORS["rollover"] = Calculator(
             help="Speeds of the rows >= 0: list or START:STOP:STEP, unit optional (bare numbers km/h).",
         ),
     },
-    cost=Cost(2.0, 0.01, "speeds", 21),
+    cost=Cost(2.0, 0.01, "speeds", 21, sweep_point=0.002),
     short_help="Rollover thresholds and speeds, cross slope.",
     help="Quasi-static rollover of the rigid and the suspended vehicle, side loads, rollover and balance speeds on a "
     "cross slope (Gillespie ch. 9).",
     example="vdyn rollover vehicles/gillespie-rwd-sedan.toml --speed 60mph --radius 300ft --cross-slope 3deg",
     plot=True,
+    batch=_rollover_batch,
 )
 
 

@@ -161,3 +161,118 @@ def rollover(
         (Column("target_lateral_acceleration", "acceleration"), target),
     ]
     return Result("rollover", vehicle.name, vehicle.source, summary, COLUMNS, rows, notes)
+
+
+def rollover_batch(
+    vehicle: Vehicle,
+    points: int,
+    *,
+    speed: float | None = None,
+    radius: float | None = None,
+    cross_slope: float | None = None,
+    target_ay: float | None = None,
+    speeds: list[float] | None = None,
+):
+    """:func:`rollover` of every point of a sweep at once (:mod:`vdyn.batch`): the vehicle's
+    swept values are arrays of shape (points, 1); the same equations, rows and notes."""
+    from vdyn.batch import BatchResult
+
+    require(vehicle, "rollover", NEEDS)
+    wf, wr, h = known(vehicle.front.static_load), known(vehicle.rear.static_load), known(vehicle.cg_height)
+    tf, tr = vehicle.front.track, vehicle.rear.track
+    notes: list[tuple[object, object]] = []
+    speed = DEFAULT_SPEED if speed is None else speed
+    radius = DEFAULT_RADIUS if radius is None else radius
+    phi = cross_slope if cross_slope is not None else (vehicle.road_cross_slope or 0.0)
+    target = target_ay or 0.0
+    weight = wf + wr
+    mass = vehicle.mass
+
+    def one(x) -> np.ndarray:
+        """A value per point, shape (points, 1)."""
+        return np.broadcast_to(np.asarray(x, dtype=float), (points, 1))
+
+    with np.errstate(all="ignore"):
+        track = phys.effective_track(wf, wr, tf, tr)
+        rigid = phys.rollover_threshold_g(track, h)
+        kf, kr = vehicle.front.roll_stiffness, vehicle.rear.roll_stiffness
+        if kf is None or kr is None:
+            notes.append(
+                (True, "rollover_threshold_suspended_g needs suspension.front_roll_stiffness and rear_roll_stiffness")
+            )
+            gradient = suspended = np.nan
+        else:
+            h_r = loads.roll_axis_height_at_cg(
+                vehicle.front.roll_center_height,
+                vehicle.rear.roll_center_height,
+                vehicle.rear.static_load / weight,
+                1.0,
+            )
+            gradient = one(loads.roll_gradient_per_g(weight, h - h_r, kf, kr))
+            steady = np.isfinite(gradient)
+            notes.append((~steady, "roll stiffness is less than W·h1: the body has no steady roll angle"))
+            gradient = np.where(steady, gradient, np.nan)
+            suspended = np.where(steady, phys.suspended_rollover_threshold_g(track, h, h_r, gradient), np.nan)
+
+        a_c = speed**2 / radius
+        a_y, a_z = phys.vehicle_accelerations(a_c, phi)
+        inner, outer, lifted = _side_loads(mass, a_y, a_z, track, h)
+        notes.append((lifted, "the inner side has lifted at --speed: the car rolls over (side loads empty)"))
+
+        rc = one(phys.rollover_centripetal_g(rigid, phi))
+        nan = np.isnan(rc)
+        notes.append((nan, "no speed rolls the car over on this bank (1 − (t/2h)·tan φ ≤ 0)"))
+        notes.append(
+            (~nan & (rc <= 0), "the slope falls outward more steeply than atan(t/2h): the car tips over at rest")
+        )
+        v_roll = np.where(~nan & (rc > 0), phys.rollover_speed(rc, radius), np.nan)
+        v_neutral = one(phys.neutral_speed(radius, phi))
+        notes.append((~np.isfinite(v_neutral), "neutral speed is empty: a slope that falls outward balances no speed"))
+        slope_for = one(phys.cross_slope_for(a_c, target))
+        notes.append((~np.isfinite(slope_for), "no cross slope within ±90° gives --target-ay at --speed on --radius"))
+
+        v = np.asarray(speeds if speeds is not None else DEFAULT_SPEEDS, dtype=float)
+        n = v.size
+        rows_y, rows_z = phys.vehicle_accelerations(v**2 / radius, phi)
+        rows_in, rows_out, rows_lifted = _side_loads(mass, rows_y, rows_z, track, h)
+        rows_lifted = np.broadcast_to(rows_lifted, (points, n))
+        first = np.min(np.where(rows_lifted, v, np.inf), axis=1)
+        texts = [
+            f"rows from {f / KPH:g} km/h ({f / MPH:.4g} mph): the inner side has lifted (rolled over), side loads empty"
+            if math.isfinite(f)
+            else ""
+            for f in first.tolist()
+        ]
+        notes.append((rows_lifted.any(axis=1), texts))
+        rows = [
+            v,
+            v**2 / radius,
+            rows_y * np.ones(n),
+            rows_z * np.ones(n),
+            rows_in * np.ones(n),
+            rows_out * np.ones(n),
+            (rows_out - rows_in) / (rows_out + rows_in) * np.ones(n),
+        ]
+
+    def per_point(x) -> np.ndarray:
+        return one(x).ravel()
+
+    summary = [
+        (Column("rollover_threshold", "acceleration_g"), per_point(rigid)),
+        (Column("rollover_threshold_suspended", "acceleration_g"), per_point(suspended)),
+        (Column("centrifugal_acceleration", "acceleration"), per_point(a_c)),
+        (Column("lateral_acceleration", "acceleration"), per_point(a_y)),
+        (Column("vertical_acceleration", "acceleration"), per_point(a_z)),
+        (Column("inner_side_load", "force"), per_point(inner)),
+        (Column("outer_side_load", "force"), per_point(outer)),
+        (Column("rollover_speed", "speed"), per_point(v_roll)),
+        (Column("neutral_speed", "speed"), per_point(v_neutral)),
+        (Column("cross_slope_for_target", "angle"), per_point(slope_for)),
+        (Column("track", "length"), per_point(track)),
+        (Column("roll_gradient", "gradient_g"), per_point(gradient)),
+        (Column("cross_slope", "angle"), per_point(phi)),
+        (Column("speed", "speed"), per_point(speed)),
+        (Column("radius", "length"), per_point(radius)),
+        (Column("target_lateral_acceleration", "acceleration"), per_point(target)),
+    ]
+    return BatchResult("rollover", vehicle.name, vehicle.source, points, summary, COLUMNS, rows, n, notes)
