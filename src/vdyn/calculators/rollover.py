@@ -9,6 +9,7 @@ between the roll centres at the CG (:func:`vdyn.physics.loads.roll_axis_height_a
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
 
@@ -200,12 +201,13 @@ def rollover_batch(
             notes.append(
                 (True, "rollover_threshold_suspended_g needs suspension.front_roll_stiffness and rear_roll_stiffness")
             )
-            gradient = suspended = np.nan
+            gradient: Any = np.nan
+            suspended: Any = np.nan
         else:
             h_r = loads.roll_axis_height_at_cg(
                 vehicle.front.roll_center_height,
                 vehicle.rear.roll_center_height,
-                vehicle.rear.static_load / weight,
+                wr / weight,
                 1.0,
             )
             gradient = one(loads.roll_gradient_per_g(weight, h - h_r, kf, kr))
