@@ -78,6 +78,14 @@ CASES = {
         "--speeds",
         "0:300:20",
     ),
+    "anti-squat, rows that differ per point": (
+        "anti-squat",
+        str(VEHICLES / "vdyn-ride-example.toml"),
+        "--sweep",
+        "ride.front_spring_rate=20000:40000:5000",
+        "--sweep",
+        "suspension.geometry.rear_pivot_height=0.2:0.4:0.1",
+    ),
     "understeer, load-dependent tyres (point by point)": (
         "understeer",
         str(VEHICLES / "bma4723-course-car.toml"),

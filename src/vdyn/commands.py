@@ -472,6 +472,12 @@ def _anti_squat():
     return anti_squat
 
 
+def _anti_squat_batch():
+    from vdyn.calculators.anti_squat import anti_squat_batch
+
+    return anti_squat_batch
+
+
 CALCULATORS["ride"] = Calculator(
     _ride,
     options={},
@@ -496,12 +502,13 @@ CALCULATORS["anti-squat"] = Calculator(
             "the rows run from -|AX| to +|AX|.",
         ),
     },
-    cost=Cost(1.5),
+    cost=Cost(1.5, sweep_point=0.01),
     short_help="Anti-squat, anti-dive, zero-pitch geometry, pitch per g.",
     help="Anti-squat: equivalent trailing arm analysis of the side-view suspension geometry under drive and "
     "braking, and the body pitch per g (Gillespie ch. 7).",
     example="vdyn anti-squat vehicles/vdyn-ride-example.toml --ax 0.5g",
     plot=True,
+    batch=_anti_squat_batch,
 )
 
 

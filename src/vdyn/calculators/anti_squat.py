@@ -196,3 +196,168 @@ def anti_squat(vehicle: Vehicle, *, ax: float | None = None) -> Result:
     ]
     result = Result("anti-squat", vehicle.name, vehicle.source, summary, COLUMNS, rows, notes)
     return result
+
+
+def anti_squat_batch(vehicle: Vehicle, points: int, *, ax: float | None = None):
+    """:func:`anti_squat` of every point of a sweep at once (:mod:`vdyn.batch`): the vehicle's
+    swept values are arrays of shape (points, 1); the same equations, rows and notes. None
+    where a swept value decides which terms apply (the sweep then runs point by point)."""
+    from typing import Any
+
+    from vdyn.batch import BatchResult
+
+    ax = ONE_G if ax is None else ax
+    require(vehicle, "anti-squat", NEEDS)
+    wf, wr = known(vehicle.front.static_load), known(vehicle.rear.static_load)
+    h, wheelbase, driven = known(vehicle.cg_height), known(vehicle.wheelbase), known(vehicle.driveline.driven)
+    sv = vehicle.side_view
+    axle_type = vehicle.driveline.axle if driven in ("front", "rear") else None
+    notes: list[tuple[object, object]] = []
+    mass = mass_of_weight(wf + wr)
+    pivots = {
+        end: (getattr(sv, f"{end}_pivot_height"), getattr(sv, f"{end}_pivot_length")) for end in ("front", "rear")
+    }
+    has = {end: all(x is not None for x in pivots[end]) for end in pivots}
+
+    def per_point(x) -> np.ndarray:
+        return np.broadcast_to(np.asarray(np.nan if x is None else x, dtype=float), (points, 1)).ravel()
+
+    anti_squat_value: Any = None
+    full: Any = None
+    zero: Any = None
+    drive_lever: Any = None
+    r_drive = 0.0
+    if driven == "all":
+        notes.append(
+            (
+                True,
+                "all-wheel drive: the anti-squat needs the drive split between the axles, which the spec "
+                "does not give; drive values left empty",
+            )
+        )
+    else:
+        if axle_type == "independent":
+            r_drive = vehicle.axle(driven).tire.rolling_radius or 0.0
+        e, d = pivots[driven]
+        anti_squat_value = phys.anti_percentage(e, d, h, wheelbase, 1.0, r_drive)
+        full = phys.full_anti_e_over_d(h, wheelbase, d, 1.0, r_drive)
+        drive_lever = (e - r_drive) / d
+
+    r = vehicle.ride
+    springs = {end: getattr(r, f"{end}_spring_rate") for end in ("front", "rear")}
+    tires = {end: getattr(r, f"{end}_tire_rate") for end in ("front", "rear")}
+    rates_known = all(x is not None for x in springs.values())
+    if rates_known:
+        k = {end: 2 * springs[end] for end in springs}
+        kt = {end: None if tires[end] is None else 2 * tires[end] for end in tires}
+        rr = {end: ride_rate(k[end], kt[end]) for end in k}
+        if driven in ("front", "rear"):
+            other = "rear" if driven == "front" else "front"
+            zero = phys.zero_pitch_e_over_d(h, wheelbase, pivots[driven][1], k[driven], rr[driven], rr[other], r_drive)
+    else:
+        notes.append((True, "pitch needs ride.front_spring_rate and ride.rear_spring_rate; pitch values left empty"))
+
+    share, share_source = brake_front_share(vehicle)
+    anti_dive: Any = None
+    rear_lift: Any = None
+    full_dive: Any = None
+    if share is None:
+        notes.append(
+            (
+                True,
+                "anti-dive needs the brake proportioning: brakes.proportioning (fixed front_share) or "
+                "brakes.front_gain and brakes.rear_gain; braking values left empty",
+            )
+        )
+    else:
+        notes.append(
+            (
+                True,
+                f"brake front share {share:.4g} from {share_source}; outboard brakes assumed (the arm reacts "
+                "the brake torque)",
+            )
+        )
+        if has["front"]:
+            anti_dive = phys.anti_percentage(*pivots["front"], h, wheelbase, share)
+            full_dive = phys.full_anti_e_over_d(h, wheelbase, pivots["front"][1], share)
+        else:
+            notes.append(
+                (True, "anti-dive needs suspension.geometry.front_pivot_height and front_pivot_length; left empty")
+            )
+        if has["rear"]:
+            rear_lift = phys.anti_percentage(*pivots["rear"], h, wheelbase, 1.0 - share)
+
+    def lever(end: str, braking: bool):
+        if braking:
+            return (pivots[end][0] / pivots[end][1]) if has[end] else None
+        if end == driven:
+            return drive_lever
+        return 0.0
+
+    def pitch(a: float):
+        """(pitch angle, front and rear compression) at one acceleration over the points, or
+        None where unknown; raises ValueError where that differs between points."""
+        braking = a < 0
+        if not rates_known or (not braking and driven == "all") or (braking and share is None):
+            return None
+        lf, lr = lever("front", braking), lever("rear", braking)
+        if braking:
+            ff, fr = share * mass * a, (1 - share) * mass * a
+        else:
+            ff, fr = (mass * a, 0.0) if driven == "front" else (0.0, mass * a)
+        unknown = (np.asarray(ff) != 0) & (lf is None) | (np.asarray(fr) != 0) & (lr is None)
+        if unknown.any() and not unknown.all():
+            raise ValueError("the known pitch terms differ between points")
+        if unknown.all():
+            return None
+        lf = 0.0 if lf is None else lf  # the per-point path's `lf or 0.0`: the same numbers
+        lr = 0.0 if lr is None else lr
+        cf, cr = phys.end_compressions(
+            a, mass, h, wheelbase, ff, fr, lf, lr, k["front"], k["rear"], kt["front"], kt["rear"]
+        )
+        return phys.pitch_angle(cf, cr, wheelbase), cf, cr
+
+    try:
+        gradient, braking_gradient, at_ax = (pitch(a) for a in (ONE_G, -ONE_G, ax))
+    except ValueError:
+        return None
+    if braking_gradient is None and share is not None and rates_known:
+        notes.append((True, "braking pitch needs both ends' pivots (suspension.geometry); left empty"))
+    levels = np.linspace(-abs(ax), abs(ax), ROW_POINTS) if ax != 0 else np.array([0.0])
+    try:
+        pitched = [pitch(a) for a in levels.tolist()]
+    except ValueError:
+        return None
+    n = levels.size
+
+    def column(i: int) -> np.ndarray:
+        """Pitch angle, front or rear compression per level: (levels,), or (points, levels) where they differ."""
+        if not any(p is not None and np.size(p[i]) > 1 for p in pitched):
+            return np.array([np.nan if p is None else float(np.asarray(p[i]).ravel()[0]) for p in pitched])
+        return np.hstack(
+            [
+                np.full((points, 1), np.nan)
+                if p is None
+                else np.broadcast_to(np.asarray(p[i], dtype=float), (points, 1))
+                for p in pitched
+            ]
+        )
+
+    rows = [levels, column(0), column(1), column(2)]
+    summary = [
+        (Column("anti_squat", "percent"), per_point(anti_squat_value)),
+        (Column("anti_dive", "percent"), per_point(anti_dive)),
+        (Column("full_anti_squat_e_over_d"), per_point(full)),
+        (Column("zero_pitch_e_over_d"), per_point(zero)),
+        (Column("pitch_gradient", "gradient_g"), per_point(None if gradient is None else gradient[0])),
+        (Column("pitch_angle", "angle"), per_point(None if at_ax is None else at_ax[0])),
+        (Column("longitudinal_acceleration", "acceleration"), per_point(ax)),
+        (Column("rear_anti_lift", "percent"), per_point(rear_lift)),
+        (Column("full_anti_dive_e_over_d"), per_point(full_dive)),
+        (
+            Column("braking_pitch_gradient", "gradient_g"),
+            per_point(None if braking_gradient is None else braking_gradient[0]),
+        ),
+        (Column("front_brake_share"), per_point(share)),
+    ]
+    return BatchResult("anti-squat", vehicle.name, vehicle.source, points, summary, COLUMNS, rows, n, notes)
