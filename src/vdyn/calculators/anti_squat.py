@@ -302,6 +302,7 @@ def anti_squat_batch(vehicle: Vehicle, points: int, *, ax: float | None = None):
             return None
         lf, lr = lever("front", braking), lever("rear", braking)
         if braking:
+            assert share is not None
             ff, fr = share * mass * a, (1 - share) * mass * a
         else:
             ff, fr = (mass * a, 0.0) if driven == "front" else (0.0, mass * a)
