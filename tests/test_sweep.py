@@ -86,6 +86,14 @@ CASES = {
         "--sweep",
         "suspension.geometry.rear_pivot_height=0.2:0.4:0.1",
     ),
+    "ride, a note text per point": (
+        "ride",
+        str(VEHICLES / "vdyn-ride-example.toml"),
+        "--sweep",
+        "ride.front_damping=500:9000:500",
+        "--sweep",
+        "ride.rear_spring_rate=15000:45000:10000",
+    ),
     "understeer, load-dependent tyres (point by point)": (
         "understeer",
         str(VEHICLES / "bma4723-course-car.toml"),

@@ -466,6 +466,12 @@ def _ride():
     return ride
 
 
+def _ride_batch():
+    from vdyn.calculators.ride import ride_batch
+
+    return ride_batch
+
+
 def _anti_squat():
     from vdyn.calculators.anti_squat import anti_squat
 
@@ -481,12 +487,13 @@ def _anti_squat_batch():
 CALCULATORS["ride"] = Calculator(
     _ride,
     options={},
-    cost=Cost(1.5),
+    cost=Cost(1.5, sweep_point=0.01),
     short_help="Ride rates and frequencies, Olley ratio, bounce and pitch modes.",
     help="Ride: corner ride rates and frequencies (spring and tyre in series), damping, wheel hop, and the "
     "bounce/pitch modes of the sprung mass with their oscillation centres (Gillespie ch. 5).",
     example="vdyn ride vehicles/vdyn-ride-example.toml --units us",
     plot=True,
+    batch=_ride_batch,
 )
 
 CALCULATORS["anti-squat"] = Calculator(

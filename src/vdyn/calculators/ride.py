@@ -144,3 +144,144 @@ def ride(vehicle: Vehicle) -> Result:
     if modes is not None:
         result.plot_data = {"wheelbase": wheelbase, "a": a, "modes": modes}
     return result
+
+
+def ride_batch(vehicle: Vehicle, points: int):
+    """:func:`ride` of every point of a sweep at once (:mod:`vdyn.batch`): the vehicle's swept
+    values are arrays of shape (points, 1); the same equations, rows and notes (the
+    bounce/pitch modes of :func:`vdyn.physics.ride.bounce_pitch_modes`, per point)."""
+    from typing import Any
+
+    import numpy as np
+
+    from vdyn.batch import BatchResult
+
+    require(vehicle, "ride", NEEDS)
+    front_load, rear_load = vehicle.front.static_load, vehicle.rear.static_load
+    r = vehicle.ride
+    springs = {end: getattr(r, f"{end}_spring_rate") for end in ENDS}
+    notes: list[tuple[object, object]] = []
+
+    def one(x) -> np.ndarray:
+        """A value per point, shape (points,); NaN for None."""
+        return np.broadcast_to(np.asarray(np.nan if x is None else x, dtype=float).ravel(), (points,))
+
+    def flat(x):
+        """A spec value per point, shape (points,), or None where the spec has none."""
+        return None if x is None else one(x)
+
+    springs = {end: flat(v) for end, v in springs.items()}
+    loads = {"front": flat(front_load), "rear": flat(rear_load)}
+    tires = {end: flat(getattr(r, f"{end}_tire_rate")) for end in ENDS}
+    unsprung = {end: flat(getattr(r, f"{end}_unsprung_mass")) for end in ENDS}
+    dampers = {end: flat(getattr(r, f"{end}_damping")) for end in ENDS}
+    with np.errstate(all="ignore"):
+        rates = {end: one(phys.ride_rate(springs[end], tires[end])) for end in ENDS}
+        sprung_wheel = {
+            end: one(mass_of_weight(loads[end]) / 2 - (0.0 if unsprung[end] is None else unsprung[end])) for end in ENDS
+        }
+        freq = {end: one(phys.natural_frequency(rates[end], sprung_wheel[end])) for end in ENDS}
+        zeta: dict[str, Any] = {}
+        damped: dict[str, Any] = {}
+        hop: dict[str, Any] = {}
+        cells: list[list[Any]] = []
+        for end in ENDS:
+            if dampers[end] is not None:
+                zeta[end] = one(phys.damping_ratio(dampers[end], rates[end], sprung_wheel[end]))
+                damped[end] = one(phys.damped_frequency(freq[end], zeta[end]))
+                over = ~np.isfinite(damped[end])
+                texts = [
+                    f"{end}: damping ratio {z:.3g} >= 1, no damped oscillation (damped frequency empty)" if o else ""
+                    for z, o in zip(zeta[end].tolist(), over.tolist(), strict=True)
+                ]
+                notes.append((over, texts))
+            if unsprung[end] is not None and tires[end] is not None:
+                hop[end] = one(phys.wheel_hop_frequency(springs[end], tires[end], unsprung[end]))
+            elif unsprung[end] is not None or tires[end] is not None:
+                lacking = "tire_rate" if unsprung[end] is not None else "unsprung_mass"
+                notes.append((True, f"{end} wheel hop needs ride.{end}_{lacking} too; left empty"))
+            cells.append(
+                [
+                    springs[end],
+                    tires[end],
+                    rates[end],
+                    sprung_wheel[end],
+                    freq[end],
+                    dampers[end],
+                    zeta.get(end),
+                    damped.get(end),
+                    unsprung[end],
+                    hop.get(end),
+                ]
+            )
+        rows: list[Any] = [list(ENDS)] + [np.stack([one(c[i]) for c in cells], axis=1) for i in range(10)]
+
+        mass = 2 * (sprung_wheel["front"] + sprung_wheel["rear"])
+        modes: dict[str, Any] | None = None
+        inertia: Any = None
+        index: Any = None
+        wheelbase = vehicle.wheelbase
+        if wheelbase is None:
+            notes.append((True, "bounce and pitch need geometry.wheelbase; left empty"))
+        elif r.dynamic_index is None and r.pitch_inertia is None:
+            notes.append((True, "bounce and pitch need ride.dynamic_index or ride.pitch_inertia; left empty"))
+        else:
+            a = one(wheelbase) * sprung_wheel["rear"] / (sprung_wheel["front"] + sprung_wheel["rear"])
+            b = one(wheelbase) - a
+            if r.pitch_inertia is not None:
+                inertia = one(r.pitch_inertia)
+                index = inertia / (mass * a * b)
+            else:
+                index = one(r.dynamic_index)
+                inertia = one(phys.pitch_inertia_from_dynamic_index(mass, index, a, b))
+            alpha, beta, gamma = phys.bounce_pitch_coefficients(
+                2 * rates["front"], 2 * rates["rear"], mass, inertia, a, b
+            )
+            k2 = inertia / mass
+            low, high = phys.mode_frequencies_squared(alpha, beta, gamma, k2)
+            x_low = one(phys.oscillation_center(alpha, beta, gamma, k2, low))
+            x_high = one(phys.oscillation_center(alpha, beta, gamma, k2, high))
+            f_low, f_high = one(np.sqrt(low) / phys.TWO_PI), one(np.sqrt(high) / phys.TWO_PI)
+            first = (np.abs(x_low) >= np.abs(x_high)) | np.isnan(x_high)
+            modes = {
+                "bounce_frequency": np.where(first, f_low, f_high),
+                "bounce_center": np.where(first, x_low, x_high),
+                "pitch_frequency": np.where(first, f_high, f_low),
+                "pitch_center": np.where(first, x_high, x_low),
+            }
+            for name in ("bounce_center", "pitch_center"):
+                notes.append(
+                    (
+                        ~np.isfinite(modes[name]),
+                        f"{name.replace('_', ' ')}: at infinity (uncoupled: K_f·a = K_r·b, the mode is pure "
+                        "bounce); left empty",
+                    )
+                )
+
+    def mode(name):
+        return None if modes is None else modes[name]
+
+    summary = [
+        (Column("bounce_frequency", "frequency"), one(mode("bounce_frequency"))),
+        (Column("pitch_frequency", "frequency"), one(mode("pitch_frequency"))),
+        (Column("bounce_center_ahead_of_cg", "length"), one(mode("bounce_center"))),
+        (Column("pitch_center_ahead_of_cg", "length"), one(mode("pitch_center"))),
+        (Column("front_ride_frequency", "frequency"), freq["front"]),
+        (Column("rear_ride_frequency", "frequency"), freq["rear"]),
+        (Column("frequency_ratio_front_rear"), freq["front"] / freq["rear"]),
+        (Column("pitch_inertia", "inertia"), one(inertia)),
+        (Column("dynamic_index"), one(index)),
+        (Column("sprung_mass", "mass"), mass),
+        (Column("front_ride_rate", "spring_rate"), rates["front"]),
+        (Column("rear_ride_rate", "spring_rate"), rates["rear"]),
+    ]
+    for end in ENDS:
+        if end in zeta:
+            summary += [
+                (Column(f"{end}_damping_ratio"), zeta[end]),
+                (Column(f"{end}_damped_frequency", "frequency"), damped[end]),
+            ]
+    for end in ENDS:
+        if end in hop:
+            summary.append((Column(f"{end}_wheel_hop_frequency", "frequency"), hop[end]))
+    return BatchResult("ride", vehicle.name, vehicle.source, points, summary, COLUMNS, rows, 2, notes)
