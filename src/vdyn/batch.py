@@ -258,23 +258,36 @@ def text_cells(values: list[Any], style: str) -> np.ndarray:
 
 
 class Lines:
-    """Lines built column by column as byte matrices; NUL padding dropped when rendered."""
+    """Lines built column by column as byte matrices; NUL padding dropped when rendered.
+    Text the same on every line is gathered and added as one literal part."""
 
     def __init__(self, lines: int):
         self.lines = lines
         self.parts: list[np.ndarray] = []
+        self.pending = ""
 
     def text(self, text: str) -> None:
-        if text:
-            raw = np.frombuffer(text.encode(), dtype=np.uint8)
+        self.pending += text
+
+    def _flush(self) -> None:
+        if self.pending:
+            raw = np.frombuffer(self.pending.encode(), dtype=np.uint8)
             self.parts.append(np.broadcast_to(raw, (self.lines, raw.size)))
+            self.pending = ""
 
     def cells(self, cells: np.ndarray) -> None:
+        self._flush()
         self.parts.append(cells)
 
     def render(self) -> str:
+        self._flush()
         matrix = np.hstack(self.parts)
         return matrix[matrix != 0].tobytes().decode()
+
+
+def _text_of(cells: np.ndarray) -> str:
+    """The text of one cell (a row of a byte matrix)."""
+    return cells[cells != 0].tobytes().decode()
 
 
 def _cell(lines: Lines, value: Any, column: Column, units: str, style: str) -> None:
@@ -370,19 +383,19 @@ def json_chunks(r: BatchResult, units: str):
         f'"units": {_dumps(units)}, "summary": {{'
     )
 
+    constant: dict[tuple[int, int], str] = {}
+
     def put(t: Lines, c: Column, v: Any, start: int, stop: int, first: bool, row: int | None = None) -> None:
         t.text(("" if first else ", ") + _dumps(c.key(units)) + ": ")
         if row is None:
             t.cells(v)  # the column's cells for these points
         elif isinstance(v, np.ndarray) and _varies(v):
             _cell(t, np.broadcast_to(v, (r.points, r.nrows))[start:stop, row], c, units, "json")
-        elif isinstance(v, np.ndarray):  # the same number at every point: written once
-            t.cells(
-                np.tile(
-                    number_cells(np.broadcast_to(v.ravel(), (r.nrows,))[row : row + 1], c, units, "json"),
-                    (stop - start, 1),
-                )
-            )
+        elif isinstance(v, np.ndarray):  # the same number at every point: one literal, formatted once
+            if (id(v), row) not in constant:
+                cell = number_cells(np.broadcast_to(v.ravel(), (r.nrows,))[row : row + 1], c, units, "json")[0]
+                constant[id(v), row] = _text_of(cell)
+            t.text(constant[id(v), row])
         else:
             t.text(_NULL["json"] if v[row] is None else _dumps(v[row]))
 
