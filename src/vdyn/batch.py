@@ -384,6 +384,7 @@ def json_chunks(r: BatchResult, units: str):
     )
 
     constant: dict[tuple[int, int], str] = {}
+    dumped: dict[tuple[str, ...], str] = {}  # the JSON of each point's notes
 
     def put(t: Lines, c: Column, v: Any, start: int, stop: int, first: bool, row: int | None = None) -> None:
         t.text(("" if first else ", ") + _dumps(c.key(units)) + ": ")
@@ -421,7 +422,10 @@ def json_chunks(r: BatchResult, units: str):
                 put(t, c, v, start, stop, j == 0)
             t.text("}")
         t.text(', "notes": ')
-        notes = [json.dumps(n) for n in r.point_notes(start, stop)]
+        notes = [
+            dumped[n] if n in dumped else dumped.setdefault(n, json.dumps(list(n)))
+            for n in map(tuple, r.point_notes(start, stop))
+        ]
         distinct = list(dict.fromkeys(notes))
         index = {n: i for i, n in enumerate(distinct)}
         t.cells(_table(distinct)[np.fromiter((index[n] for n in notes), dtype=np.int64, count=len(notes))])
