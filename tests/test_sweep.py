@@ -94,6 +94,15 @@ CASES = {
         "--sweep",
         "ride.rear_spring_rate=15000:45000:10000",
     ),
+    "understeer, every budget term": (
+        "understeer",
+        SAAB,
+        *("--set", "mass.cg_height=0.55", "--set", "suspension.front_roll_stiffness=60000"),
+        *("--set", "suspension.front_roll_steer=0.05", "--set", "suspension.rear_camber_per_roll=-0.5"),
+        *("--set", "tires.front.pneumatic_trail=0.03", "--set", "steering.ratio=16"),
+        *("--set", "geometry.front_track=1.5", "--set", "tires.camber_stiffness=800"),
+        *("--sweep", "suspension.rear_roll_stiffness=1000:60000:10000", "--sweep", "steering.stiffness=200:5000:1200"),
+    ),
     "understeer, load-dependent tyres (point by point)": (
         "understeer",
         str(VEHICLES / "bma4723-course-car.toml"),
