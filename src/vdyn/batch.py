@@ -15,7 +15,7 @@ import csv
 import io
 import json
 from dataclasses import dataclass, field
-from typing import Any, TextIO
+from typing import Any
 
 import numpy as np
 
@@ -101,7 +101,7 @@ class BatchResult:
 # BatchResult.writable).
 
 
-_P10 = 10.0 ** np.arange(-22, 23)  # exact powers of ten (float64 holds 10^k exactly for |k| <= 22)
+_P10 = 10.0 ** np.arange(-22, 23)  # powers of ten, each within half an ulp (exact for k >= 0)
 
 
 def decimal_digits(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -109,8 +109,8 @@ def decimal_digits(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     the 6 significant digits Python rounds ``v`` to (``vdyn.render._plain``).
 
     The mantissa is found in floating point; where it lies within 1e-6 of a rounding tie, or
-    the power of ten is not exact, or ``log10`` was one off, Python's formatting gives it
-    instead, so the digits are always Python's.
+    the power of ten is beyond the table, or ``log10`` was one off, Python's formatting gives
+    it instead, so the digits are always Python's.
     """
     ax = np.abs(x)
     with np.errstate(all="ignore"):
@@ -119,7 +119,7 @@ def decimal_digits(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     k = 5 - e
     exact = np.abs(k) <= 22
     p = _P10[np.where(exact, k, 0) + 22]
-    s = ax * p  # x·10^k, one rounding (10^k exact)
+    s = ax * p  # x·10^k to about 2 ulp (1e-10 at 10^6): far below the 1e-6 margin to a tie
     m = np.rint(s)
     bad = ~exact | (s < 1e5) | (m >= 1e6) | (np.abs(s - np.floor(s) - 0.5) < 1e-6)
     mi = np.where(bad, 0, m).astype(np.int64)
@@ -438,8 +438,3 @@ def unique_keys(r: BatchResult, units: str) -> bool:
     rows = [c.key(units) for c, _ in r.context] + [c.key(units) for c in r.columns]
     summary = [c.key(units) for c, _ in r.summary]
     return len(set(rows)) == len(rows) and len(set(summary)) == len(summary)
-
-
-def write_batch_json(r: BatchResult, units: str, out: TextIO) -> None:
-    for text in json_chunks(r, units):
-        out.write(text)
