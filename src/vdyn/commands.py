@@ -509,7 +509,7 @@ CALCULATORS["anti-squat"] = Calculator(
             "the rows run from -|AX| to +|AX|.",
         ),
     },
-    cost=Cost(1.5, sweep_point=0.01),
+    cost=Cost(1.5, sweep_point=0.03),
     short_help="Anti-squat, anti-dive, zero-pitch geometry, pitch per g.",
     help="Anti-squat: equivalent trailing arm analysis of the side-view suspension geometry under drive and "
     "braking, and the body pitch per g (Gillespie ch. 7).",
