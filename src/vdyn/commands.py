@@ -52,6 +52,7 @@ class Cost:
     per_point: float = 0.0
     points: str | None = None  # the keyword whose length counts
     default_points: int = 0  # points when that option is not given
+    sweep_point: float | None = None  # per sweep point and range point when the batch form runs a sweep
 
 
 @dataclass(frozen=True)
@@ -66,6 +67,8 @@ class Calculator:
     help: str = ""
     example: str = ""
     plot: bool = False  # offers --plot FILE
+    #: the calculator's batch form for sweeps (:mod:`vdyn.batch`): returns it, or None
+    batch: Callable[[], Callable[..., Any]] | None = None
 
     @property
     def function(self) -> Callable[..., Any]:
@@ -109,16 +112,34 @@ def _traction():
     return traction
 
 
+def _traction_batch():
+    from vdyn.calculators.traction import traction_batch
+
+    return traction_batch
+
+
 def _brake_efficiency():
     from vdyn.calculators.brake_efficiency import brake_efficiency
 
     return brake_efficiency
 
 
+def _brake_efficiency_batch():
+    from vdyn.calculators.brake_efficiency import brake_efficiency_batch
+
+    return brake_efficiency_batch
+
+
 def _understeer():
     from vdyn.calculators.understeer import understeer
 
     return understeer
+
+
+def _understeer_batch():
+    from vdyn.calculators.understeer import understeer_batch
+
+    return understeer_batch
 
 
 def _handling_diagram():
@@ -143,10 +164,11 @@ CALCULATORS: dict[str, Calculator] = {
     "traction": Calculator(
         _traction,
         {"mu": MU},
-        Cost(1.5),
+        Cost(1.5, sweep_point=0.01),
         short_help="Traction limit and gradeability per drive layout.",
         help="Traction-limited acceleration and gradeability per drive configuration (Gillespie 2-23…2-26).",
         example="vdyn traction vehicles/gillespie-rwd-sedan.toml --mu 0.8 --format csv",
+        batch=_traction_batch,
     ),
     "brake-efficiency": Calculator(
         _brake_efficiency,
@@ -161,10 +183,11 @@ CALCULATORS: dict[str, Calculator] = {
                 help="Front application pressures >= 0: list or START:STOP:STEP, unit optional (bare numbers kPa).",
             ),
         },
-        Cost(2.0, 0.01, "pressures", 20),
+        Cost(2.0, 0.01, "pressures", 20, sweep_point=0.002),
         short_help="Proportioning, braking efficiency, first lockup.",
         help="Proportioning, braking coefficients, efficiency and first lockup (Gillespie 3-21…3-33).",
         example="vdyn brake-efficiency vehicles/gillespie-brake-example.toml --pressures 100:700:100psi --mu 0.81",
+        batch=_brake_efficiency_batch,
     ),
     "understeer": Calculator(
         _understeer,
@@ -184,12 +207,13 @@ CALCULATORS: dict[str, Calculator] = {
                 help="Lateral acceleration for the load-transfer term, 0 to 3 g (bare numbers g).",
             ),
         },
-        Cost(2.0, 0.01, "speeds", 21),
+        Cost(2.0, 0.01, "speeds", 21, sweep_point=0.002),
         short_help="Linear cornering: understeer gradient and budget.",
         help="Linear steady-state cornering: understeer gradient and its budget, speeds, gains (Gillespie ch. 6).",
         example="vdyn understeer vehicles/bma4723-course-car.toml vehicles/saab-9-3.toml --radius 220 "
         "--speeds 0:150:10",
         plot=True,
+        batch=_understeer_batch,
     ),
     "handling-diagram": Calculator(
         _handling_diagram,
@@ -442,21 +466,34 @@ def _ride():
     return ride
 
 
+def _ride_batch():
+    from vdyn.calculators.ride import ride_batch
+
+    return ride_batch
+
+
 def _anti_squat():
     from vdyn.calculators.anti_squat import anti_squat
 
     return anti_squat
 
 
+def _anti_squat_batch():
+    from vdyn.calculators.anti_squat import anti_squat_batch
+
+    return anti_squat_batch
+
+
 CALCULATORS["ride"] = Calculator(
     _ride,
     options={},
-    cost=Cost(1.5),
+    cost=Cost(1.5, sweep_point=0.01),
     short_help="Ride rates and frequencies, Olley ratio, bounce and pitch modes.",
     help="Ride: corner ride rates and frequencies (spring and tyre in series), damping, wheel hop, and the "
     "bounce/pitch modes of the sprung mass with their oscillation centres (Gillespie ch. 5).",
     example="vdyn ride vehicles/vdyn-ride-example.toml --units us",
     plot=True,
+    batch=_ride_batch,
 )
 
 CALCULATORS["anti-squat"] = Calculator(
@@ -472,12 +509,13 @@ CALCULATORS["anti-squat"] = Calculator(
             "the rows run from -|AX| to +|AX|.",
         ),
     },
-    cost=Cost(1.5),
+    cost=Cost(1.5, sweep_point=0.03),
     short_help="Anti-squat, anti-dive, zero-pitch geometry, pitch per g.",
     help="Anti-squat: equivalent trailing arm analysis of the side-view suspension geometry under drive and "
     "braking, and the body pitch per g (Gillespie ch. 7).",
     example="vdyn anti-squat vehicles/vdyn-ride-example.toml --ax 0.5g",
     plot=True,
+    batch=_anti_squat_batch,
 )
 
 
@@ -491,6 +529,12 @@ def _rollover():
     from vdyn.calculators.rollover import rollover
 
     return rollover
+
+
+def _rollover_batch():
+    from vdyn.calculators.rollover import rollover_batch
+
+    return rollover_batch
 
 
 SIGNED_AY = Bounds(-MAX_ACCELERATION, MAX_ACCELERATION)  # ±3 g
@@ -572,12 +616,13 @@ CALCULATORS["rollover"] = Calculator(
             help="Speeds of the rows >= 0: list or START:STOP:STEP, unit optional (bare numbers km/h).",
         ),
     },
-    cost=Cost(2.0, 0.01, "speeds", 21),
+    cost=Cost(2.0, 0.01, "speeds", 21, sweep_point=0.002),
     short_help="Rollover thresholds and speeds, cross slope.",
     help="Quasi-static rollover of the rigid and the suspended vehicle, side loads, rollover and balance speeds on a "
     "cross slope (Gillespie ch. 9).",
     example="vdyn rollover vehicles/gillespie-rwd-sedan.toml --speed 60mph --radius 300ft --cross-slope 3deg",
     plot=True,
+    batch=_rollover_batch,
 )
 
 
@@ -644,8 +689,12 @@ def work(command: str, kwargs: dict[str, Any]) -> float:
     return cost.per_run + cost.per_point * points
 
 
-def check_work(command: str, kwargs: dict[str, Any], runs: int, sweeping: bool = True) -> None:
-    """Refuse, before any work starts, a command whose estimated work exceeds the budget."""
+def check_work(command: str, kwargs: dict[str, Any], runs: int, sweeping: bool = True, batch: bool = False) -> None:
+    """Refuse, before any work starts, a command whose estimated work exceeds the budget.
+
+    ``batch``: a sweep that the calculator's batch form evaluates as arrays, costing
+    ``Cost.sweep_point`` per point and row instead of a whole run per point.
+    """
     calculator = CALCULATORS[command]
     cost = calculator.cost
     what = (
@@ -657,6 +706,8 @@ def check_work(command: str, kwargs: dict[str, Any], runs: int, sweeping: bool =
     if cost.points and kwargs.get(cost.points) is not None:
         points = len(kwargs[cost.points])
     estimate = runs * work(command, kwargs)
+    if batch and cost.sweep_point is not None:
+        estimate = cost.per_run + runs * cost.sweep_point * max(points, 1)
     if estimate > WORK_BUDGET:
         detail = f"{runs} runs" + (f" × {points} points" if cost.points else "")
         raise OptionError(
