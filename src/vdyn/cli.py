@@ -29,14 +29,22 @@ def _plain_argument_help() -> None:
     except ImportError:  # pragma: no cover - a typer without these hooks keeps its own display
         return
 
-    def usage_name(self) -> str:
-        name = self.display_name_raw
+    def plain(self, name: str) -> str:
         if self.nargs != 1 and not name.endswith("..."):
             name += "..."
         return name if self.required else f"[{name}]"
 
-    if hasattr(TyperArgument, "_usage_display_name"):
-        setattr(TyperArgument, "_usage_display_name", usage_name)  # noqa: B010 - a method patched on the class
+    if hasattr(TyperArgument, "_usage_display_name"):  # typer 0.29
+        setattr(TyperArgument, "_usage_display_name", lambda self: plain(self, self.display_name_raw))  # noqa: B010
+    elif hasattr(TyperArgument, "make_metavar"):  # typer <= 0.28: the usage line is make_metavar(usage=True)
+        make_metavar = TyperArgument.make_metavar
+
+        def usage_metavar(self, ctx, *, usage: bool = False) -> str:
+            if usage and self.metavar is not None:
+                return plain(self, self.metavar)
+            return make_metavar(self, ctx, usage=usage)
+
+        setattr(TyperArgument, "make_metavar", usage_metavar)  # noqa: B010 - a method patched on the class
     if hasattr(TyperArgument, "display_type_rich"):
         setattr(TyperArgument, "display_type_rich", lambda self, ctx: None)  # noqa: B010
 
