@@ -4,25 +4,35 @@ Every dimensional field is converted to an SI float during validation, so the ph
 ever sees SI. Field descriptions feed ``vdyn schema`` and the README's spec reference.
 """
 
-from __future__ import annotations
-
 import math
 from typing import Annotated, Any, Literal
 
 from pydantic import (
     BaseModel,
-    BeforeValidator,
     ConfigDict,
     Field,
     WithJsonSchema,
     field_validator,
     model_validator,
 )
-from pydantic_core import PydanticCustomError
+from pydantic_core import PydanticCustomError, core_schema
 
 from vdyn.quantities import QuantityError, to_si
 from vdyn.spec.quantity_types import Grade, Temperature  # ---- roadload ----
 from vdyn.units import QUANTITIES
+
+
+class Before:
+    """``BeforeValidator(func)`` for a one-argument ``func`` without pydantic's inspection of
+    its signature (~0.1 ms a field at import, for some 150 fields): the same core schema."""
+
+    __slots__ = ("func",)
+
+    def __init__(self, func):
+        self.func = func
+
+    def __get_pydantic_core_schema__(self, source: Any, handler) -> core_schema.CoreSchema:
+        return core_schema.no_info_before_validator_function(self.func, handler(source))
 
 
 class Dim(str):
@@ -148,9 +158,7 @@ def Q(
                 schema[name] = v
     else:
         schema["anyOf"] = [{"type": "number"}, {"type": "string"}]
-    return Annotated[
-        float, BeforeValidator(convert), WithJsonSchema(schema), Field(description=description), Dim(dimension)
-    ]
+    return Annotated[float, Before(convert), WithJsonSchema(schema), Field(description=description), Dim(dimension)]
 
 
 def _finite(value: Any) -> Any:
@@ -232,6 +240,23 @@ class Driveline(Section):
         Q("inertia", "Driven wheels and axle shafts together, both wheels (default 0)", ge=0) | None
     ) = None
     nondrive_wheel_inertia: Q("inertia", "Non-driven wheels together, both wheels (default 0)", ge=0) | None = None
+
+
+class SuspensionGeometry(Section):
+    """Side view: each suspension's equivalent trailing arm, pivoting at the instant centre."""
+
+    rear_pivot_height: (
+        Q("length", "Rear equivalent-arm pivot e_r: height above the ground (negative: below it)") | None
+    ) = None
+    rear_pivot_length: (
+        Q("length", "Rear equivalent-arm pivot d_r: distance ahead of the rear contact patch", gt=0) | None
+    ) = None
+    front_pivot_height: (
+        Q("length", "Front equivalent-arm pivot e_f: height above the ground (negative: below it)") | None
+    ) = None
+    front_pivot_length: (
+        Q("length", "Front equivalent-arm pivot d_f: distance behind the front contact patch", gt=0) | None
+    ) = None
 
 
 class Suspension(Section):
@@ -325,7 +350,7 @@ def _pair(value: Any) -> Any:
 
 StiffnessPoint = Annotated[
     tuple[Q("force", "Per-tyre vertical load", gt=0), Q("cornering_stiffness", "Per-tyre cornering stiffness", gt=0)],
-    BeforeValidator(_pair),
+    Before(_pair),
 ]
 
 
@@ -714,11 +739,11 @@ def _curve_pair(value: Any) -> Any:
 
 TorquePoint = Annotated[
     tuple[Q("rotational_speed", "Engine speed", gt=0), Q("torque", "Full-load engine torque", ge=0)],
-    BeforeValidator(_curve_pair),
+    Before(_curve_pair),
 ]
 PowerPoint = Annotated[
     tuple[Q("rotational_speed", "Engine speed", gt=0), Q("power", "Full-load engine power", ge=0)],
-    BeforeValidator(_curve_pair),
+    Before(_curve_pair),
 ]
 
 
@@ -743,7 +768,7 @@ def _shift(value: Any) -> Any:
 
 ShiftRule = Annotated[
     Literal["optimal"] | float,
-    BeforeValidator(_shift),
+    Before(_shift),
     WithJsonSchema(
         {
             "description": 'Shift rule: "optimal" (tractive-effort crossing) or an engine speed, e.g. "5000 rpm"',
@@ -916,47 +941,25 @@ class Ride(Section):
         return self
 
 
-class SuspensionGeometry(Section):
-    """Side view: each suspension's equivalent trailing arm, pivoting at the instant centre."""
-
-    rear_pivot_height: (
-        Q("length", "Rear equivalent-arm pivot e_r: height above the ground (negative: below it)") | None
-    ) = None
-    rear_pivot_length: (
-        Q("length", "Rear equivalent-arm pivot d_r: distance ahead of the rear contact patch", gt=0) | None
-    ) = None
-    front_pivot_height: (
-        Q("length", "Front equivalent-arm pivot e_f: height above the ground (negative: below it)") | None
-    ) = None
-    front_pivot_length: (
-        Q("length", "Front equivalent-arm pivot d_f: distance behind the front contact patch", gt=0) | None
-    ) = None
-
-
-Suspension.model_rebuild()
-
-
-Scalar = Annotated[float | int | str | bool, BeforeValidator(_finite)]
+Scalar = Annotated[float | int | str | bool, Before(_finite)]
 
 
 class Check(Section):
     metric: str = Field(description="<command>.<summary key>, SI names, e.g. traction.max_acceleration_g")
-    min: Annotated[float, BeforeValidator(_finite)] | None = Field(
+    min: Annotated[float, Before(_finite)] | None = Field(
         None, description="Pass if the metric is >= min (SI display units)"
     )
-    max: Annotated[float, BeforeValidator(_finite)] | None = Field(None, description="Pass if the metric is <= max")
-    value: Annotated[float, BeforeValidator(_finite)] | None = Field(
+    max: Annotated[float, Before(_finite)] | None = Field(None, description="Pass if the metric is <= max")
+    value: Annotated[float, Before(_finite)] | None = Field(
         None, description="Expected value; with tolerance or rel_tolerance (default exact to 1e-9 relative)"
     )
-    tolerance: Annotated[float, BeforeValidator(_finite)] | None = Field(
-        None, ge=0, description="Absolute tolerance on value"
-    )
-    rel_tolerance: Annotated[float, BeforeValidator(_finite)] | None = Field(
+    tolerance: Annotated[float, Before(_finite)] | None = Field(None, ge=0, description="Absolute tolerance on value")
+    rel_tolerance: Annotated[float, Before(_finite)] | None = Field(
         None, ge=0, description="Relative tolerance on value"
     )
     equals: str | None = Field(None, description="Expected string (e.g. steer_class, limit_behaviour)")
     options: dict[str, Scalar | list[Scalar]] = Field(
-        default_factory=dict, description="Options passed to the calculator"
+        default_factory=lambda: {}, description="Options passed to the calculator"
     )
     spec: str | None = Field(None, description="Baseline files only: the spec path this check belongs to")
     vehicle: str | None = Field(None, description="Baseline files only: the vehicle name this check belongs to")
@@ -1005,7 +1008,9 @@ class Spec(Section):
     engine: Engine = Field(default_factory=Engine)
     transmission: Transmission = Field(default_factory=Transmission)
     ride: Ride = Field(default_factory=Ride)
-    checks: list[Check] = Field(default_factory=list, description="Regression checks, see `vdyn check`")
+    # A lambda, not `list`: pydantic reads each factory's signature, and a builtin's costs ~2 ms
+    # at import (inspect parses its text signature with the tokenizer).
+    checks: list[Check] = Field(default_factory=lambda: [], description="Regression checks, see `vdyn check`")
 
     @model_validator(mode="after")
     def _cg_below_wheelbase(self):
