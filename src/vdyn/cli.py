@@ -1,10 +1,9 @@
 """The ``vdyn`` command line. Each command wires spec -> calculator -> renderer in a few lines."""
 
-from __future__ import annotations
-
 import errno
 import inspect
 import sys
+from collections.abc import MutableMapping
 from typing import Annotated, Any
 
 import typer
@@ -221,8 +220,9 @@ def _root(
 
 
 # ---- calculators ----------------------------------------------------------------------------
-# One typer command per entry of vdyn.commands.CALCULATORS, generated from its options: the
-# registry owns each option's name, default, range, unit kind and help. Help texts: click
+# One typer command per entry of vdyn.commands.CALCULATORS, generated from its options when it
+# is first looked up (_Commands): the registry owns each option's name, default, range, unit
+# kind and help. Help texts: click
 # rewraps paragraphs; a paragraph that starts with "\b" is printed as is, so an example
 # command line is never broken at a hyphen.
 
@@ -291,14 +291,49 @@ def _calculator_command(command: str, calculator) -> Any:
     return command_function
 
 
-def _register_calculators() -> None:
+def _calculator_click_command(command: str) -> Any:
+    """The click command of calculator ``command``, built by typer as a one-command app with the
+    settings of ``app`` (the parent context supplies -h/--help and the help width)."""
     from vdyn.commands import CALCULATORS
 
-    for command, calculator in CALCULATORS.items():
-        app.command(command, short_help=calculator.short_help)(_calculator_command(command, calculator))
+    calculator = CALCULATORS[command]
+    single = typer.Typer(add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None)
+    single.command(command, short_help=calculator.short_help)(_calculator_command(command, calculator))
+    return typer.main.get_command(single)
 
 
-_register_calculators()
+class _Commands(MutableMapping):
+    """The group's commands, name -> click command: the tools typer built with ``app``, and the
+    calculators (listed first), each built only when it is looked up. A one-off command line
+    builds the command it runs, not all of them (~15 ms); help and completion build them all."""
+
+    def __init__(self, tools: dict[str, Any]):
+        from vdyn.commands import CALCULATORS
+
+        self._built = dict(tools)
+        self._names = [*CALCULATORS, *tools]
+
+    def __getitem__(self, name: str) -> Any:
+        if name not in self._built:
+            if name not in self._names:
+                raise KeyError(name)
+            self._built[name] = _calculator_click_command(name)
+        return self._built[name]
+
+    def __setitem__(self, name: str, command: Any) -> None:
+        if name not in self._names:
+            self._names.append(name)
+        self._built[name] = command
+
+    def __delitem__(self, name: str) -> None:
+        self._names.remove(name)
+        self._built.pop(name, None)
+
+    def __iter__(self):
+        return iter(list(self._names))
+
+    def __len__(self) -> int:
+        return len(self._names)
 
 
 # ---- tools ---------------------------------------------------------------------------------
@@ -612,10 +647,12 @@ _COMMAND = None
 
 
 def _click_command():
-    """The click command typer builds from ``app``, built once per process."""
+    """The click group typer builds from ``app``, built once per process; its calculators are
+    built on first use (:class:`_Commands`)."""
     global _COMMAND
     if _COMMAND is None:
         _COMMAND = typer.main.get_command(app)
+        _COMMAND.commands = _Commands(dict(_COMMAND.commands))
     return _COMMAND
 
 
