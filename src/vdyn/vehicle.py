@@ -80,6 +80,8 @@ class AxleData:
 
 @dataclass(frozen=True)
 class Proportioning:
+    """Front/rear brake proportioning (``[brakes.proportioning]``), pressures in Pa."""
+
     kind: str  # "valve" | "fixed"
     knee_pressure: float | None = None  # Pa
     slope: float | None = None
@@ -88,6 +90,8 @@ class Proportioning:
 
 @dataclass(frozen=True)
 class Brakes:
+    """The brakes (``[brakes]``): torque gain per unit line pressure of each brake."""
+
     front_gain: float | None  # N·m/Pa per brake
     rear_gain: float | None
     proportioning: Proportioning | None
@@ -95,6 +99,8 @@ class Brakes:
 
 @dataclass(frozen=True)
 class Driveline:
+    """The driveline (``[driveline]``): driven axle(s), axle type, differential, final drive."""
+
     driven: str | None  # front | rear | all
     axle: str | None  # solid | independent
     differential: str | None  # open | locked
@@ -103,6 +109,8 @@ class Driveline:
 
 @dataclass(frozen=True)
 class Aero:
+    """Aerodynamic drag and rolling resistance (``[aero]``), SI."""
+
     drag_coefficient: float | None
     frontal_area: float | None  # m²
     air_density: float  # kg/m³
