@@ -6,18 +6,19 @@ from __future__ import annotations
 
 import math
 from types import SimpleNamespace
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from vdyn.calculators.needs import Chassis, Needs
 from vdyn.physics import loads
 from vdyn.physics.tires import Tire, make_tire
-from vdyn.physics.tires.brush import slip_stiffness
-from vdyn.physics.tires.burckhardt import SURFACES
 from vdyn.physics.tires.stiffness import cornering_stiffness
-from vdyn.physics.tires.tir_tire import TirTire
 from vdyn.spec import rules
 from vdyn.vehicle import Vehicle
+
+if TYPE_CHECKING:  # the brush, Burckhardt and .tir modules load only for a spec that uses them
+    from vdyn.physics.tires.tir_tire import TirTire
 
 TIRE_KEYS: tuple[str, ...] = (
     "model",
@@ -51,6 +52,8 @@ class AxleTires:
         self.tir_tire: TirTire | None = None
         tir = needs.tire(axle, "tir", optional=True)
         if tir is not None:
+            from vdyn.physics.tires.tir_tire import TirTire
+
             tir_tire = make_tire("tir", tir=tir)
             assert isinstance(tir_tire, TirTire)
             self.tir_tire = tir_tire
@@ -82,6 +85,8 @@ class AxleTires:
         if self.model_name == "table":
             common["curves"] = list(p["curves"] or ())
         if self.model_name == "brush":
+            from vdyn.physics.tires.brush import slip_stiffness
+
             if p["tread_stiffness"] is not None and p["contact_length"] is not None:
                 common["stiffness_constant"] = slip_stiffness(p["tread_stiffness"], p["contact_length"])
             common |= {
@@ -90,6 +95,8 @@ class AxleTires:
                 "pneumatic_trail": p["pneumatic_trail"],
             }
         if self.model_name == "burckhardt":
+            from vdyn.physics.tires.burckhardt import SURFACES
+
             c1, c2, c3 = SURFACES[p["surface"]] if p["surface"] is not None else (p["c1"], p["c2"], p["c3"])
             common |= {"c1": c1, "c2": c2, "c3": c3}
         return make_tire(self.model_name, **common)
