@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import io
 import json
+import os
 import subprocess
 import sys
 
@@ -162,16 +163,25 @@ def test_validate():
     assert f"{RWD}: OK" in bad.stdout
 
 
-@pytest.mark.parametrize("command", ["traction", "brake-efficiency"])
-def test_heavy_modules_are_not_imported(command):
-    spec = RWD if command == "traction" else BRAKE
+@pytest.mark.parametrize(
+    ("command", "spec"),
+    [("traction", RWD), ("brake-efficiency", BRAKE), ("understeer", "vehicles/saab-9-3.toml")],
+)
+def test_heavy_modules_are_not_imported(command, spec, tmp_path):
+    """A closed-form CSV run imports neither scipy, matplotlib nor rich (tables only), nor pint
+    once the spec's units are in the unit-factor cache (the first run fills it, with pint)."""
     code = (
         f"import sys; from vdyn.cli import main; sys.argv = ['vdyn', {command!r}, {spec!r}, '-f', 'csv']\n"
         "try:\n    main()\nexcept SystemExit:\n    pass\n"
-        "print('HEAVY', sorted(m for m in ('scipy', 'matplotlib') if m in sys.modules), file=sys.stderr)"
+        "heavy = sorted(m for m in ('scipy', 'matplotlib', 'rich', 'pint') if m in sys.modules)\n"
+        "print('HEAVY', heavy, file=sys.stderr)"
     )
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=VEHICLES.parent)
-    assert "HEAVY []" in proc.stderr, proc.stderr
+    env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path)}
+    for _ in ("fill the cache", "cached units"):
+        proc = subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, cwd=VEHICLES.parent, env=env
+        )
+    assert "HEAVY []" in proc.stderr.splitlines(), proc.stderr
 
 
 COURSE = "vehicles/bma4723-course-car.toml"

@@ -712,11 +712,13 @@ def main() -> None:
     Without --debug, warnings (numpy's floating-point ones) never reach the terminal: the
     answer they concern is reported as null with a note instead.
     """
+    import os
     import warnings
 
+    # The spec models are vdyn's own: no third-party pydantic plugin instruments them, so
+    # pydantic need not scan every installed distribution's entry points for one (~3 ms).
+    os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     if sys.stderr is None:  # stderr closed: nowhere to report, but never crash on it
-        import os
-
         sys.stderr = open(os.devnull, "w")  # noqa: SIM115
     with warnings.catch_warnings():
         if "--debug" not in sys.argv:
