@@ -225,6 +225,16 @@ def display_size(kind: str, units: str = "si") -> float:
     return QUANTITIES[kind].display(units).size
 
 
+def in_display(value, kind: str, units: str = "si"):
+    """An SI value (float or array) in the display unit of ``kind`` (degrees for an angle)."""
+    return value / QUANTITIES[kind].display(units).size
+
+
+def from_display(value, kind: str, units: str = "si"):
+    """A value (float or array) in the display unit of ``kind`` as SI (degrees -> rad)."""
+    return value * QUANTITIES[kind].display(units).size
+
+
 def display_unit(kind: str, units: str = "si") -> str:
     """The display unit of ``kind`` as text (``km/h``, ``g``; ``""`` for plain numbers)."""
     unit = QUANTITIES[kind].display(units)
@@ -240,6 +250,17 @@ def si_label(kind: str) -> str:
     if not unit:
         return "—"
     return unit.replace("*", "·").replace("^2", "²").replace("^3", "³")
+
+
+def mass_of_weight(weight):
+    """A weight (N) as the mass (kg) that standard gravity gives it: the kilogram-force of the
+    spec, where an axle load given in kg is a weight and a yaw radius of gyration needs m = W/g."""
+    return weight / G0
+
+
+def weight_of_mass(mass):
+    """A mass (kg) as its weight (N) under standard gravity: ``"952 kg"`` as an axle load."""
+    return mass * G0
 
 
 def in_g(acceleration):

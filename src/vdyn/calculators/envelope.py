@@ -3,16 +3,25 @@ radius while braking steadily, and how control is lost (Harris & Riley LR 314 §
 
 from __future__ import annotations
 
+from typing import NoReturn
+
 import numpy as np
 
-from vdyn.calculators.cornering import CorneringSetup, tir_notes
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.cornering import (
+    STIFFNESS,
+    axle_tire,
+    require_positive_stiffness,
+    road_mu_needed,
+    roll_notes,
+    tir_notes,
+)
+from vdyn.calculators.needs import AXLE_LOADS, Need, known, require
 from vdyn.physics import envelope as phys
 from vdyn.physics.aero import air_drag_factor, drive_front_share
 from vdyn.physics.envelope_limits import envelope_summary, max_cornering, steer_states
 from vdyn.result import Column, Result
-from vdyn.spec.loader import LoadedSpec
 from vdyn.units import in_g
+from vdyn.vehicle import Vehicle
 
 DEFAULT_DECELS_G = [round(0.01 * i, 10) for i in range(51)]  # 0:0.5:0.01 g
 
@@ -39,97 +48,85 @@ STEER_COLUMNS = [
 ]
 
 
-def build_car(loaded: LoadedSpec, mu: float | None) -> tuple[phys.Car, list[str]]:
-    needs = Needs(loaded, "combined-braking-envelope")
-    setup = CorneringSetup(needs, require_stiffness=False)
-    vehicle = needs.vehicle
-    needs.get("mass.cg_height")
-    needs.get("geometry.front_track")
-    needs.get("geometry.rear_track")
-    share = needs.get("brakes.proportioning")
-    if setup.yaw_inertia is None:
-        needs.get("mass.yaw_inertia")
+NEEDS = (
+    *AXLE_LOADS,
+    Need("mass.cg_height"),
+    Need("geometry.front_track"),
+    Need("geometry.rear_track"),
+    Need("brakes.proportioning"),
+    Need("mass.yaw_inertia"),
+    STIFFNESS,
+    Need("road.mu", when=road_mu_needed, option="mu"),
+)
+
+
+def build_car(vehicle: Vehicle, mu: float | None) -> tuple[phys.Car, list[str]]:
+    """The quasi-steady model's inputs (:class:`vdyn.physics.envelope.Car`) and the notes."""
+    require(vehicle, "combined-braking-envelope", NEEDS, mu=mu)
+    share = known(vehicle.brakes.proportioning)
     road_mu = mu if mu is not None else vehicle.road_mu
-    for axle in ("front", "rear"):
-        tires = getattr(setup, axle)
-        if not tires.has_stiffness:
-            needs.report("tires.cornering_stiffness")
-        if tires.params["mu"] is None and road_mu is None and not tires.own_friction:
-            needs.get("road.mu")
-    needs.check()
-    setup.require_positive_stiffness()
-    if setup.transfer_model() is None:
-        s = setup.suspension
-        if (
-            s.front_roll_stiffness is not None
-            and s.rear_roll_stiffness is not None
-            and s.lateral_transfer_front_share is None
-        ):
+    require_positive_stiffness(vehicle)
+    v = vehicle
+    if v.transfer_model is None:
+        kf, kr = v.front.roll_stiffness, v.rear.roll_stiffness
+        if kf is not None and kr is not None and v.lateral_transfer_front_share is None:
             from vdyn.errors import InputError, Problem
 
-            limit = setup.car.weight * (setup.h1 or 0.0)
+            limit = known(v.weight) * (v.h1 or 0.0)
             raise InputError(
-                loaded.source,
+                v.source,
                 [
                     Problem(
                         "suspension.front_roll_stiffness",
                         f"roll stiffness too low for a steady roll angle (given K_phi_f + K_phi_r = "
-                        f"{s.front_roll_stiffness + s.rear_roll_stiffness:.6g} N*m/rad, expected more than W*h1 = "
-                        f"{limit:.6g} N*m/rad)",
+                        f"{kf + kr:.6g} N*m/rad, expected more than W*h1 = {limit:.6g} N*m/rad)",
                     )
                 ],
             )
         raise_missing(
-            loaded,
+            v,
             "suspension.lateral_transfer_front_share",
             "both roll stiffnesses or suspension.lateral_transfer_front_share",
         )
-    if share.kind == "fixed":
-        front_share = share.front_share
-    else:
-        front_share = None
-        raise_missing(
-            loaded, "brakes.proportioning", '{ kind = "fixed", front_share = ... } (a valve has no single ratio)'
-        )
-    car = setup.car
-    inertia = setup.yaw_inertia
-    assert inertia is not None and vehicle.cg_height is not None  # needs.check() refused them missing
-    drive_front = drive_front_share(vehicle.driveline.driven or "rear", car.front_static, car.weight)
-    aero = vehicle.aero
+    if share.kind != "fixed":
+        raise_missing(v, "brakes.proportioning", '{ kind = "fixed", front_share = ... } (a valve has no single ratio)')
+    weight = known(v.weight)
+    drive_front = drive_front_share(v.driveline.driven or "rear", known(v.front.static_load), weight)
+    aero = v.aero
     aero_factor = air_drag_factor(aero.air_density, aero.drag_coefficient, aero.frontal_area)
-    notes = list(setup.notes)
-    if vehicle.driveline.driven is None:
+    notes = roll_notes(v)
+    if v.driveline.driven is None:
         notes.append("driveline.driven not given: a drive force, when needed, goes to the rear axle")
     if aero.drag_coefficient is None or aero.frontal_area is None:
         notes.append("no aerodynamic drag: aero.drag_coefficient and aero.frontal_area not both given")
     return phys.Car(
-        weight=car.weight,
-        a=car.a,
-        b=car.b,
-        cg_height=vehicle.cg_height,
-        yaw_inertia=inertia,
-        front=setup.tire("front", road_mu),
-        rear=setup.tire("rear", road_mu),
-        front_share=front_share,
+        weight=weight,
+        a=known(v.a),
+        b=known(v.b),
+        cg_height=known(v.cg_height),
+        yaw_inertia=known(v.yaw_inertia),
+        front=axle_tire(v, "front", road_mu),
+        rear=axle_tire(v, "rear", road_mu),
+        front_share=known(share.front_share),
         drive_front_share=drive_front,
         aero=aero_factor,
         rolling=aero.rolling_resistance_coefficient or 0.0,
-        transfer=setup.lateral_transfer,
+        transfer=v.lateral_transfer,
     ), notes
 
 
-def raise_missing(loaded, key, expected):
+def raise_missing(vehicle: Vehicle, key: str, expected: str) -> NoReturn:
     from vdyn.errors import InputError, Problem
 
     raise InputError(
-        loaded.source, [Problem(key, f"missing; combined-braking-envelope needs it (expected {expected})")]
+        vehicle.source, [Problem(key, f"missing; combined-braking-envelope needs it (expected {expected})")]
     )
 
 
 def combined_braking_envelope(
-    loaded: LoadedSpec, *, mu: float | None, radius: float, decels: list[float] | None, table: str
+    vehicle: Vehicle, *, mu: float | None, radius: float, decels: list[float] | None, table: str
 ) -> Result:
-    car, notes = build_car(loaded, mu)
+    car, notes = build_car(vehicle, mu)
     user_decels = decels is not None
     m = in_g(np.asarray(decels, dtype=float)) if user_decels else np.asarray(DEFAULT_DECELS_G)
     n_max, why, state, ok = max_cornering(car, m, radius)
@@ -147,7 +144,7 @@ def combined_braking_envelope(
     notes.extend(tir_notes(front=car.front, rear=car.rear))  # ---- tir ----
     if table == "steer":
         rows = steer_rows(car, m, n_max, radius)
-        return Result("combined-braking-envelope", loaded.name, loaded.source, summary, STEER_COLUMNS, rows, notes)
+        return Result("combined-braking-envelope", vehicle.name, vehicle.source, summary, STEER_COLUMNS, rows, notes)
     rows = []
     for i in range(m.size):
         if not ok[i]:
@@ -169,7 +166,7 @@ def combined_braking_envelope(
                 *bfc,
             ]
         )
-    result = Result("combined-braking-envelope", loaded.name, loaded.source, summary, COLUMNS, rows, notes)
+    result = Result("combined-braking-envelope", vehicle.name, vehicle.source, summary, COLUMNS, rows, notes)
     result.plot_data = {"decel": m, "n": n_max, "limit": why, "radius": radius}
     return result
 

@@ -6,14 +6,14 @@ import math
 
 import numpy as np
 
-from vdyn.calculators.cornering import CorneringSetup, tir_notes
-from vdyn.calculators.needs import Needs
+from vdyn.calculators.cornering import axle_tire, require_positive_stiffness, road_mu_needed, roll_notes, tir_notes
+from vdyn.calculators.needs import AXLE_LOADS, Need, known, require
 from vdyn.physics import handling as phys
 from vdyn.physics.aero import air_drag_factor, drive_front_share
 from vdyn.physics.psi_alpha import BOTH_AXLES_TOLERANCE, PsiAlphaCar, PsiAxle, radius_of_gyration
 from vdyn.result import Column, Result, finite_or_none
-from vdyn.spec.loader import LoadedSpec
-from vdyn.units import in_g
+from vdyn.units import from_display, in_g
+from vdyn.vehicle import Vehicle
 
 DEFAULT_RADIUS = 100.0  # m, when neither --radius nor --speed is given
 LEVEL_STEP = 0.02  # default a_y/g steps
@@ -33,69 +33,74 @@ HANDLING_COLUMNS = [
 PSI_COLUMNS = [Column("slip_angle", "angle"), Column("front_psi"), Column("rear_psi")]
 
 
+def _axle_tires_give(vehicle: Vehicle, table: bool) -> bool:
+    """The axles of the table model (``table``) or of the other models have what they need:
+    measured curves for a table, else a cornering stiffness from any source."""
+    out = True
+    for axle in ("front", "rear"):
+        tires = vehicle.axle(axle).tires
+        if (tires.model_name == "table") == table:
+            out = out and (bool(tires.params["curves"]) if table else tires.has_stiffness)
+    return out
+
+
+NEEDS = (
+    *AXLE_LOADS,
+    Need("tires.curves", present=lambda v: _axle_tires_give(v, table=True)),
+    Need("tires.cornering_stiffness", present=lambda v: _axle_tires_give(v, table=False)),
+    Need("road.mu", when=road_mu_needed, option="mu"),
+)
+
+
 def handling_model(
-    loaded: LoadedSpec, mu: float | None, *, drive: bool = True, radius: float | None = None, speed: float | None = None
+    vehicle: Vehicle, mu: float | None, *, drive: bool = True, radius: float | None = None, speed: float | None = None
 ) -> tuple[PsiAlphaCar, list[str]]:
     """The spec's car as Harris & Riley's ψ–α model (physics/psi_alpha.py), and the notes of
     the inputs: every missing key reported at once. Without a radius or speed, the turn
     is :data:`DEFAULT_RADIUS`."""
     if radius is None and speed is None:
         radius = DEFAULT_RADIUS
-    needs = Needs(loaded, "handling-diagram")
-    setup = CorneringSetup(needs, require_stiffness=False)
-    road_mu = needs.mu(mu) if (mu is not None or needs.vehicle.road_mu is not None) else None
-    for axle in ("front", "rear"):
-        tires = getattr(setup, axle)
-        if tires.model_name == "table":
-            if not tires.params["curves"]:
-                needs.report("tires.curves")
-        elif not tires.has_stiffness:
-            needs.report("tires.cornering_stiffness")
-        if tires.params["mu"] is None and road_mu is None and not tires.own_friction:
-            needs.get("road.mu")
-    needs.check()
-    setup.require_positive_stiffness()
-    vehicle = needs.vehicle
-    car = setup.car
-    s = setup.suspension
-    roll = setup.roll_gradient() or 0.0
-    driven = vehicle.driveline.driven
-    drive_front = drive_front_share(driven, car.front_static, car.weight)
-    trail, ks = setup.front.pneumatic_trail, setup.steering_stiffness
+    require(vehicle, "handling-diagram", NEEDS, mu=mu)
+    road_mu = mu if mu is not None else vehicle.road_mu
+    require_positive_stiffness(vehicle)
+    v = vehicle
+    weight = known(v.weight)
+    roll = v.roll_gradient or 0.0
+    driven = v.driveline.driven
+    drive_front = drive_front_share(driven, known(v.front.static_load), weight)
+    trail, ks = v.front.tires.pneumatic_trail, v.steering_stiffness
     aligning = trail / ks if (trail and ks) else 0.0
     axles = {}
-    for axle, index, load, share in (
-        ("front", 0, setup.front_load, drive_front),
-        ("rear", 1, setup.rear_load, 1.0 - drive_front),
-    ):
+    for axle, index, share in (("front", 0, drive_front), ("rear", 1, 1.0 - drive_front)):
+        a = v.axle(axle)
         axles[axle] = PsiAxle(
             front=axle == "front",
-            static_load=load,
-            tire=setup.tire(axle, road_mu),
-            transfer=lambda ay, index=index: setup.lateral_transfer(ay)[index],
-            weight=car.weight,
-            cg_height=setup.cg_height,
-            wheelbase=car.wheelbase,
+            static_load=known(a.static_load),
+            tire=axle_tire(v, axle, road_mu),
+            transfer=lambda ay, index=index: v.lateral_transfer(ay)[index],
+            weight=weight,
+            cg_height=v.cg_height,
+            wheelbase=known(v.wheelbase),
             roll_gradient=roll,
-            camber_per_roll=getattr(s, f"{axle}_camber_per_roll"),
-            roll_steer=getattr(s, f"{axle}_roll_steer"),
-            compliance=getattr(s, f"{axle}_compliance_steer") + (aligning if axle == "front" else 0.0),
+            camber_per_roll=a.camber_per_roll,
+            roll_steer=a.roll_steer,
+            compliance=a.compliance_steer + (aligning if axle == "front" else 0.0),
             drive_share=share,
         )
     model = PsiAlphaCar(
         axles["front"],
         axles["rear"],
-        car.a,
-        car.b,
-        radius_of_gyration(setup.yaw_inertia, car.mass),
+        known(v.a),
+        known(v.b),
+        radius_of_gyration(v.yaw_inertia, known(v.mass)),
         radius=radius,
         speed=speed,
     )
-    notes = setup.notes
+    notes = roll_notes(v)
     if drive and driven is not None:
         aero = vehicle.aero
         model.solve_drive(
-            car.weight,
+            weight,
             drive_front,
             air_drag_factor(aero.air_density, aero.drag_coefficient, aero.frontal_area),
             aero.rolling_resistance_coefficient or 0.0,
@@ -104,13 +109,13 @@ def handling_model(
             "includes the steady-state drive force on the driven axle (LR 314 §3.4.5); "
             "--no-drive gives the classic diagram"
         )
-        if setup.cg_height is None:
+        if v.cg_height is None:
             notes.append("no mass.cg_height: the drive force's longitudinal load transfer is left out")
     return model, notes
 
 
 def handling_diagram(
-    loaded: LoadedSpec,
+    vehicle: Vehicle,
     *,
     mu: float | None,
     levels: list[float] | None,
@@ -122,10 +127,10 @@ def handling_diagram(
     if radius is not None and speed is not None:
         from vdyn.errors import OptionError
 
-        raise OptionError("--speed", "give --radius or --speed, not both")
+        raise OptionError("speed", "give --radius or --speed, not both")
     if radius is None and speed is None:
         radius = DEFAULT_RADIUS
-    model, notes = handling_model(loaded, mu, drive=drive, radius=radius, speed=speed)
+    model, notes = handling_model(vehicle, mu, drive=drive, radius=radius, speed=speed)
     limit, y_sat, axle, behaviour = model.limit()
     d0f, d0r = model.derivatives(np.array([0.0]))
     linear_k = float(d0f[0] - d0r[0])  # rad per g
@@ -157,7 +162,7 @@ def handling_diagram(
     if table == "psi":
         notes.extend(tir_notes(front=model.front.tire, rear=model.rear.tire))  # ---- tir ----
         return Result(
-            "handling-diagram", loaded.name, loaded.source, summary, PSI_COLUMNS, psi, notes, plot_data=plot_data
+            "handling-diagram", vehicle.name, vehicle.source, summary, PSI_COLUMNS, psi, notes, plot_data=plot_data
         )
 
     y = in_g(np.asarray(levels, dtype=float)) if levels is not None else np.arange(0.0, limit, LEVEL_STEP)
@@ -196,12 +201,12 @@ def handling_diagram(
         )
     notes.extend(tir_notes(front=model.front.tire, rear=model.rear.tire))  # ---- tir ----
     return Result(
-        "handling-diagram", loaded.name, loaded.source, summary, HANDLING_COLUMNS, rows, notes, plot_data=plot_data
+        "handling-diagram", vehicle.name, vehicle.source, summary, HANDLING_COLUMNS, rows, notes, plot_data=plot_data
     )
 
 
 def psi_rows(model: PsiAlphaCar, limit: float) -> list[list]:
     """ψ–α curves on a common slip-angle grid (physics: :meth:`PsiAxle.curve`)."""
-    grid = np.radians(np.arange(0.0, 20.0 + 1e-9, 0.25))
+    grid = from_display(np.arange(0.0, 20.0 + 1e-9, 0.25), "angle")  # 0 … 20 deg
     front, rear = model.front.curve(grid), model.rear.curve(grid)
     return [[float(a), finite_or_none(f), finite_or_none(r)] for a, f, r in zip(grid, front, rear, strict=True)]
