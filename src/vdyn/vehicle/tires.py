@@ -7,13 +7,11 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from vdyn.physics.tires import Tire, make_tire
-from vdyn.physics.tires.brush import slip_stiffness
-from vdyn.physics.tires.burckhardt import SURFACES
 from vdyn.physics.tires.stiffness import cornering_stiffness
-from vdyn.physics.tires.tir_tire import TirTire
 from vdyn.spec import rules
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # the brush, Burckhardt and .tir modules load only for an axle of that model
+    from vdyn.physics.tires.tir_tire import TirTire
     from vdyn.vehicle import TireData
 
 TIRE_KEYS: tuple[str, ...] = (
@@ -50,6 +48,8 @@ class AxleTires:
         # a .tir file is the whole model; its camber stiffness and trail at the static load
         self.tir_tire: TirTire | None = None
         if data.tir is not None:
+            from vdyn.physics.tires.tir_tire import TirTire
+
             tir_tire = make_tire("tir", tir=data.tir)
             assert isinstance(tir_tire, TirTire)
             self.tir_tire = tir_tire
@@ -81,6 +81,8 @@ class AxleTires:
         if self.model_name == "table":
             common["curves"] = list(p["curves"] or ())
         if self.model_name == "brush":
+            from vdyn.physics.tires.brush import slip_stiffness
+
             if p["tread_stiffness"] is not None and p["contact_length"] is not None:
                 common["stiffness_constant"] = slip_stiffness(p["tread_stiffness"], p["contact_length"])
             common |= {
@@ -89,6 +91,8 @@ class AxleTires:
                 "pneumatic_trail": p["pneumatic_trail"],
             }
         if self.model_name == "burckhardt":
+            from vdyn.physics.tires.burckhardt import SURFACES
+
             c1, c2, c3 = SURFACES[p["surface"]] if p["surface"] is not None else (p["c1"], p["c2"], p["c3"])
             common |= {"c1": c1, "c2": c2, "c3": c3}
         return make_tire(self.model_name, **common)
