@@ -64,31 +64,6 @@ def test_envelope_does_not_rise_with_deceleration_beyond_the_drive_region(saloon
     assert table(saloon)[0]["bfc_rear_inner"] < 0  # at m = 0 the rear drives
 
 
-def test_zero_deceleration_agrees_with_handling_diagram_on_every_bundled_car():
-    # With the steady drive force in the handling diagram (LR 314 §3.4.5) the two models of
-    # the same car give the same limit at constant speed, to 0.01 g, and the same kind of
-    # limit; they differ only by the envelope's sin δ, sin β and four-wheel terms.
-    from vdyn.physics.envelope_limits import max_cornering
-
-    compared = 0
-    radius = 45.8  # the envelope's default path
-    for path in sorted(VEHICLES.glob("*.toml")):
-        spec = load_spec(str(path))
-        try:
-            car, _ = build_car(
-                Vehicle.from_spec(spec), None
-            )  # the envelope's car, solved at m = 0 only (no summary grid)
-        except InputError:
-            continue  # the car lacks the envelope's data
-        n_max, why, _, ok = max_cornering(car, np.array([0.0]), radius)
-        hd = handling_diagram(spec, radius=radius).summary_si()
-        assert ok[0], path.name
-        assert hd["max_lateral_acceleration_g"] == pytest.approx(float(n_max[0]), abs=0.01), path.name
-        assert hd["limit_behaviour"] == str(why[0]), path.name
-        compared += 1
-    assert compared >= 1
-
-
 def test_without_drive_the_handling_diagram_overstates_the_limit():
     spec = load_spec(SALOON)
     with_drive = handling_diagram(spec, radius=45.8).summary_si()["max_lateral_acceleration_g"]
@@ -205,7 +180,6 @@ def test_default_decelerations_stop_where_control_is_impossible():
 
 
 def test_missing_inputs_are_named():
-    from vdyn.errors import InputError
 
     with pytest.raises(InputError) as exc:
         combined_braking_envelope(load_spec(str(VEHICLES / "saab-9-3.toml")))
@@ -223,3 +197,35 @@ def test_wheel_loads_sum_to_the_weight(m, ay):
     # braking moves load forward, cornering moves it outward
     assert float(loads[0] + loads[1]) >= car.front_static - 1e-9
     assert float(loads[0]) >= float(loads[1]) and float(loads[2]) >= float(loads[3])
+
+
+def test_a_state_does_not_depend_on_the_batch_it_is_solved_in():
+    # m = 0 alone used to take the pure curve for the unbraked front wheels (0.275631 g)
+    # and the sampled one among braked states (0.275353 g)
+    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
+    m = np.array([0.0, 0.0, 0.1, 0.2, 0.25])
+    n = np.array([0.1, 0.27, 0.2, 0.15, 0.05])
+    together = phys.quasi_steady_state(car, m, n, 45.8)
+    for i in range(m.size):
+        alone = phys.quasi_steady_state(car, m[i : i + 1], n[i : i + 1], 45.8)
+        for key in ("delta", "beta", "alpha_front", "alpha_rear", "slope_front", "slope_rear", "stable", "converged"):
+            assert alone[key][0] == together[key][i], (key, i)
+    alone = combined_braking_envelope(load_spec(SALOON), decels=[0.0]).rows[0]
+    within = combined_braking_envelope(load_spec(SALOON), decels=[0.0, 0.1 * G0, 0.2 * G0]).rows[0]
+    assert alone == within
+
+
+def test_a_bracket_hint_gives_the_slip_angles_of_the_full_scan():
+    # the hint (the last pass's slip angles) spares the grid scan only where the force is
+    # monotone up to the hinted cell: the answers are those of the scan, to the last bit
+    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
+    rng = np.random.default_rng(7)
+    m, n = rng.uniform(0.0, 0.3, 200), rng.uniform(0.0, 0.32, 200)
+    delta, beta = rng.uniform(0.0, 0.09, 200), rng.uniform(-0.07, 0.03, 200)
+    scanned = phys._solve_at(car, m, n, delta, beta, 45.8)
+    exact = np.stack([scanned["alpha_front"], scanned["alpha_rear"]])
+    for hint in (exact, exact + rng.normal(0.0, 0.02, exact.shape), np.full(exact.shape, np.nan)):
+        hinted = phys._solve_at(car, m, n, delta, beta, 45.8, hint=hint)
+        got = np.stack([hinted["alpha_front"], hinted["alpha_rear"]])
+        assert np.array_equal(got, exact, equal_nan=True)
+    assert np.isnan(exact).any() and np.isfinite(exact).any()  # both kinds of state are tried

@@ -113,71 +113,113 @@ def rising_slip(tire: Tire, required, loads, bfcs, iterations: int = 8, curves=N
     """
     req = np.asarray(required, dtype=float)
     curves = axle_curves(tire, loads, bfcs) if curves is None else curves
-    return _rising_slips(lambda x, many=False: axle_force(curves, x, many=many)[0], req, iterations)
+    shape = np.broadcast(req, *(np.asarray(c.fz) for c in curves)).shape
+    req = np.broadcast_to(req, shape)
+
+    def force(x, rows):
+        return sum(c.over_rows(x, rows)[0] for c in curves)
+
+    return _rising_slips(force, req, iterations)
 
 
-def _rising_slips(force, req, iterations: int = 8, groups: int = 1):
-    """:func:`rising_slip` for ``groups`` independent sets of states at once (the leading axis
-    of ``req``, one per axle when ``groups`` is 2): each set stops refining once all its
-    states are solved, as it would on its own. ``force(x, many)`` gives the side forces at
-    angles ``x`` shaped like ``req`` (``many``: ``x`` is a grid of angles for every state)."""
-    grid_force = force(ALPHA_GRID, many=True)
-    reached = grid_force >= req[..., None]
-    reached[..., 0] |= req <= 1e-6  # N: no slip needed
-    ok = reached.any(axis=-1)
-    j = np.argmax(reached, axis=-1)
-    jl = np.maximum(j - 1, 0)
-    lo, hi = ALPHA_GRID[jl], ALPHA_GRID[j]
-    f_lo = np.take_along_axis(grid_force, jl[..., None], -1)[..., 0] - req
-    f_hi = np.take_along_axis(grid_force, j[..., None], -1)[..., 0] - req
-    side = np.zeros(req.shape)
-    saved = np.seterr(divide="ignore", invalid="ignore")
-    try:
-        lo, f_lo, hi, f_hi, side = _illinois(force, req, lo, f_lo, hi, f_hi, side, iterations, groups)
-        last = np.where(f_hi > f_lo, hi - f_hi * (hi - lo) / (f_hi - f_lo), hi)  # a last regula-falsi step
-    finally:
-        np.seterr(**saved)
-    alpha = np.where(j == 0, 0.0, np.minimum(np.fmax(last, lo), hi))
-    return np.where(ok, alpha, np.nan)
+GRID_CHUNKS = (slice(0, 6), slice(6, 10), slice(10, 17), slice(17, None))  # pieces of the grid scan
 
 
-def _illinois(force, req, lo, f_lo, hi, f_hi, side, iterations, groups):
-    """The Illinois steps of :func:`_rising_slips` (brackets in, brackets out)."""
+def _rising_slips(force, req, iterations: int = 8, hint=None, rising_end=None):
+    """:func:`rising_slip` for states of any shape at once (one per axle and state when the
+    leading axis is the axle): every state refines on its own and stops once solved, so its
+    answer does not depend on the states solved beside it. ``force(x, rows)`` gives the side
+    forces of the flattened states ``rows`` at angles ``x`` (len(rows), K).
+
+    The grid is scanned a piece at a time, each piece only for the states that have not
+    reached their force below it (the first crossing is the same as on the whole grid).
+    ``hint`` (an angle per state, e.g. the last pass's answer) and ``rising_end`` (the angle
+    up to which each state's force does not decrease) skip the scan where they can: when
+    the grid cell of the hint ends below ``rising_end`` and its ends bracket the force, no
+    lower grid angle reaches it (the force is monotone there), so that cell is the first
+    crossing the scan would find."""
+    shape = np.shape(req)
+    req = np.asarray(req, dtype=float).reshape(-1)
+    size = req.size
+    j = np.zeros(size, dtype=int)  # the first grid angle that reaches (0: none, or no slip needed)
+    f_lo, f_hi = np.zeros(size), np.zeros(size)
+    ok = np.zeros(size, dtype=bool)
+    pending = np.arange(size)
+    if hint is not None and rising_end is not None:
+        cell = np.searchsorted(ALPHA_GRID, np.nan_to_num(np.reshape(hint, -1), nan=-1.0), side="right")
+        cell = np.minimum(cell, ALPHA_GRID.size - 1)
+        end = np.reshape(rising_end, -1)
+        try_it = np.nonzero((cell >= 1) & (req > 1e-6) & (ALPHA_GRID[cell] <= end))[0]
+        if try_it.size:
+            c = cell[try_it]
+            ends = force(np.stack([ALPHA_GRID[c - 1], ALPHA_GRID[c]], axis=1), try_it) - req[try_it, None]
+            good = (ends[:, 0] < 0) & (ends[:, 1] >= 0)
+            rows = try_it[good]
+            ok[rows], j[rows] = True, c[good]
+            f_lo[rows], f_hi[rows] = ends[good, 0], ends[good, 1]
+            pending = np.setdiff1d(pending, rows, assume_unique=True)
+    below = np.zeros(0)  # the force at the last angle of the previous piece, per pending state
+    for part in GRID_CHUNKS:
+        if pending.size == 0:
+            break
+        angles = ALPHA_GRID[part]
+        first = part.start
+        grid_force = force(np.broadcast_to(angles, (pending.size, angles.size)), pending)
+        need = req[pending]
+        reached = grid_force >= need[:, None]
+        if first == 0:
+            reached[:, 0] |= need <= 1e-6  # N: no slip needed
+        hit = reached.any(axis=1)
+        k = np.argmax(reached[hit], axis=1)
+        rows = pending[hit]
+        ok[rows] = True
+        j[rows] = first + k
+        f_hi[rows] = grid_force[hit, k] - need[hit]
+        previous = grid_force[hit, np.maximum(k - 1, 0)]
+        if first > 0:
+            previous = np.where(k == 0, below[hit], previous)
+        f_lo[rows] = previous - need[hit]
+        below = grid_force[~hit, -1]
+        pending = pending[~hit]
+    lo, hi = ALPHA_GRID[np.maximum(j - 1, 0)], ALPHA_GRID[j]
+    refine = np.nonzero(ok & (j > 0))[0]
+    alpha = np.zeros(size)
+    if refine.size:
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lo_r, f_lo_r, hi_r, f_hi_r = _illinois(
+                force, req[refine], refine, lo[refine], f_lo[refine], hi[refine], f_hi[refine], iterations
+            )
+            last = np.where(
+                f_hi_r > f_lo_r, hi_r - f_hi_r * (hi_r - lo_r) / (f_hi_r - f_lo_r), hi_r
+            )  # a last regula-falsi step
+        alpha[refine] = np.minimum(np.fmax(last, lo_r), hi_r)
+    return np.where(ok, alpha, np.nan).reshape(shape)
+
+
+def _illinois(force, req, rows, lo, f_lo, hi, f_hi, iterations):
+    """The Illinois steps of :func:`_rising_slips` for the states ``rows`` (brackets in,
+    brackets out); a state keeps its bracket once its force is within the tolerance, and only
+    the states still refining are evaluated."""
     tolerance = 1e-7 * np.maximum(np.abs(req), 1.0)
-    running = np.ones(groups, dtype=bool)  # the sets still refining
-    shape = (groups,) + (1,) * (req.ndim - 1) if groups > 1 else ()
+    side = np.zeros(req.shape)
+    running = np.arange(req.size)  # the states still refining
     for _ in range(iterations):
-        x = np.where(f_hi != f_lo, hi - f_hi * (hi - lo) / (f_hi - f_lo), 0.5 * (lo + hi))
-        x = np.minimum(np.fmax(x, lo), hi)  # NaN to the low end (lo ≥ 0), as nan_to_num then clip
-        fx = force(x) - req
+        a, fa, b, fb = lo[running], f_lo[running], hi[running], f_hi[running]
+        x = np.where(fb != fa, b - fb * (b - a) / (fb - fa), 0.5 * (a + b))
+        x = np.minimum(np.fmax(x, a), b)  # NaN to the low end (lo ≥ 0), as nan_to_num then clip
+        fx = force(x[:, None], rows[running])[:, 0] - req[running]
         up = fx >= 0
+        stale = side[running]
         # Illinois: halve the stale end's value when the same end is kept twice
-        new_f_lo = np.where(up & (side == 1), 0.5 * f_lo, f_lo)
-        new_f_hi = np.where(~up & (side == -1), 0.5 * f_hi, f_hi)
-        new = (
-            np.where(up, lo, x),
-            np.where(up, new_f_lo, fx),
-            np.where(up, x, hi),
-            np.where(up, fx, new_f_hi),
-            np.where(up, 1, -1),
-        )
-        solved = np.abs(fx) <= tolerance
-        if groups > 1:
-            if running.all():
-                lo, f_lo, hi, f_hi, side = new
-            else:
-                keep = running.reshape(shape)
-                lo, f_lo, hi, f_hi, side = (
-                    np.where(keep, a, b) for a, b in zip(new, (lo, f_lo, hi, f_hi, side), strict=True)
-                )
-            running = running & ~solved.reshape(groups, -1).all(axis=1)
-            if not running.any():  # every state of every set solved
-                break
-        else:
-            lo, f_lo, hi, f_hi, side = new
-            if np.all(solved):  # every state solved
-                break
-    return lo, f_lo, hi, f_hi, side
+        fa = np.where(up & (stale == 1), 0.5 * fa, fa)
+        fb = np.where(~up & (stale == -1), 0.5 * fb, fb)
+        lo[running], f_lo[running] = np.where(up, a, x), np.where(up, fa, fx)
+        hi[running], f_hi[running] = np.where(up, x, b), np.where(up, fx, fb)
+        side[running] = np.where(up, 1, -1)
+        running = running[~(np.abs(fx) <= tolerance[running])]
+        if running.size == 0:  # every state solved
+            break
+    return lo, f_lo, hi, f_hi
 
 
 def axle_slope(curves, alpha, h: float = 1e-5):
@@ -198,28 +240,23 @@ def _same_tire(a: Tire, b: Tire) -> bool:
 
 class WheelCurves:
     """The combined-slip curves of the four wheels (front outer, front inner, rear outer,
-    rear inner) of a batch of states, built in few goes: wheels with the same tyre share
-    one :class:`CombinedCurve` — a wheel with no longitudinal force in any state of the
-    batch keeps its own, evaluated by the pure curve as it would be alone. Forces are asked
-    per axle, both axles at once (a leading axis of 2)."""
+    rear inner) of a batch of states: one :class:`CombinedCurve` for the four when front
+    and rear have the same tyre, else one per axle. Every wheel state is sampled
+    (``sampled``, also where it carries no longitudinal force), so that a state's forces
+    do not depend on the states solved beside it. Forces are asked per axle, both axles at
+    once (a leading axis of 2)."""
 
     def __init__(self, car: Car, loads, bfcs):
         fz = np.stack([np.asarray(x, dtype=float) for x in loads])
         demand = np.stack([np.asarray(x, dtype=float) for x in bfcs]) * np.maximum(fz, 0.0)
-        pure = ~np.any(demand.reshape(4, -1) != 0, axis=1)
-        same = _same_tire(car.front, car.rear)
-        groups: dict[tuple[int, bool], list[int]] = {}
-        for w in range(4):
-            groups.setdefault((0 if w < 2 or same else 1, bool(pure[w])), []).append(w)
-        self.parts = []
-        for (tire, _), ws in groups.items():
-            idx = (
-                ws[0]
-                if len(ws) == 1
-                else (slice(ws[0], ws[-1] + 1) if ws == list(range(ws[0], ws[-1] + 1)) else np.array(ws))
-            )
-            rows = slice(ws[0], ws[0] + 1) if len(ws) == 1 else idx
-            self.parts.append((rows, CombinedCurve(car.rear if tire else car.front, fz[rows], demand[rows])))
+        self.size = int(np.prod(fz.shape[1:], dtype=int))  # states
+        if _same_tire(car.front, car.rear):
+            self.parts = [(slice(0, 4), CombinedCurve(car.front, fz, demand, sampled=True))]
+        else:
+            self.parts = [
+                (rows, CombinedCurve(tire, fz[rows], demand[rows], sampled=True))
+                for rows, tire in ((slice(0, 2), car.front), (slice(2, 4), car.rear))
+            ]
 
     def wheels(self, alpha, many: bool = False):
         """(F_y, locked) of the four wheels; ``alpha`` (2, …) gives each axle's slip angle
@@ -240,6 +277,33 @@ class WheelCurves:
                 locked = np.empty((4,) + f.shape[1:], dtype=bool)
             fy[rows], locked[rows] = f, lk
         return fy, locked
+
+    def rising_end(self):
+        """(2, N): the angle up to which each axle's side force does not decrease (both
+        wheels' :attr:`CombinedCurve.rising_end`, the smaller)."""
+        ends = np.empty((4, self.size))
+        for rows, curve in self.parts:
+            ends[rows] = np.reshape(curve.rising_end, (-1, self.size))
+        return np.minimum(ends[0::2], ends[1::2])
+
+    def axle_rows(self, x, rows):
+        """Side forces (len(rows), K) of the flattened axle states ``rows`` (axle·N + state,
+        as the (2, N) axles of :meth:`axles`) at angles ``x`` (len(rows), K)."""
+        n = self.size
+        axle, state = np.divmod(rows, n)
+        if len(self.parts) == 1:  # the four wheels in one curve: rows (2·axle + side)·N + state
+            curve = self.parts[0][1]
+            outer = 2 * axle * n + state
+            fy = curve.over_rows(np.concatenate([x, x]), np.concatenate([outer, outer + n]))[0]
+            return fy[: rows.size] + fy[rows.size :]
+        out = np.empty(np.shape(x))
+        for i, (_, curve) in enumerate(self.parts):  # one curve per axle: rows side·N + state
+            mine = axle == i
+            if mine.any():
+                at, s = x[mine], state[mine]
+                fy = curve.over_rows(np.concatenate([at, at]), np.concatenate([s, s + n]))[0]
+                out[mine] = fy[: s.size] + fy[s.size :]
+        return out
 
     def axles(self, alpha, many: bool = False):
         """Side force of each axle (2, …), both wheels at the axle's slip angle."""
@@ -307,12 +371,14 @@ def _loads_and_forces(car: Car, m, n, delta, beta, radius):
     return {"side_front": s_f, "side_rear": s_r, "brake": brake, "loads": loads, "bfc": bfc, "speed_squared": v2}
 
 
-def _solve_at(car: Car, m, n, delta, beta, radius):
-    """:func:`_loads_and_forces` plus the axle slip angles that give the side forces."""
+def _solve_at(car: Car, m, n, delta, beta, radius, hint=None):
+    """:func:`_loads_and_forces` plus the axle slip angles that give the side forces
+    (``hint``: (2, …) angles near them, e.g. the last pass's, that may spare the grid scan)."""
     st = _loads_and_forces(car, m, n, delta, beta, radius)
     wheels = WheelCurves(car, st["loads"], st["bfc"])
     st["wheels"] = wheels
-    alpha = _rising_slips(wheels.axles, np.stack([st["side_front"], st["side_rear"]]), groups=2)
+    ends = None if hint is None else wheels.rising_end()
+    alpha = _rising_slips(wheels.axle_rows, np.stack([st["side_front"], st["side_rear"]]), hint=hint, rising_end=ends)
     st["alpha_front"], st["alpha_rear"] = alpha[0], alpha[1]
     return st
 
@@ -403,13 +469,15 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     converged = np.zeros(m.size, dtype=bool)
     last_change = np.full(m.size, np.inf)
     active = np.ones(m.size, dtype=bool)
+    last_alpha = np.full((2, m.size), np.nan)  # each state's last slip angles: the next pass's bracket hint
     history: list[tuple[np.ndarray, np.ndarray]] = []  # previous (δ, β) of every state
     changes: list[np.ndarray] = []  # the step of every still-active state, each pass
     for k in range(iterations):
         idx = np.nonzero(active)[0]
         if idx.size == 0:
             break
-        st = _solve_at(car, m[idx], n[idx], delta[idx], beta[idx], radius)
+        st = _solve_at(car, m[idx], n[idx], delta[idx], beta[idx], radius, hint=last_alpha[:, idx])
+        last_alpha[0, idx], last_alpha[1, idx] = st["alpha_front"], st["alpha_rear"]
         new_delta = car.wheelbase / radius + st["alpha_front"] - st["alpha_rear"]
         new_beta = st["alpha_rear"] - car.b / radius
         solved = np.isfinite(new_delta)
@@ -432,7 +500,7 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     # states still creeping at the iteration limit count as converged if the last step was
     # below ACCEPT rad (1e-4 deg): near the limit the fixed point is approached slowly
     converged |= last_change < ACCEPT
-    st = _solve_at(car, m, n, delta, beta, radius)
+    st = _solve_at(car, m, n, delta, beta, radius, hint=last_alpha)
     alpha_f, alpha_r, loads, bfc = st["alpha_front"], st["alpha_rear"], st["loads"], st["bfc"]
     slope_f, slope_r = slopes_along_solution(car, st, m, n, delta, beta, radius)
     locked = st["wheels"].wheels(np.nan_to_num(np.stack([alpha_f, alpha_r])))[1]

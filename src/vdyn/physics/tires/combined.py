@@ -126,7 +126,10 @@ class CombinedCurve:
     one shape) by the explicit parameterisation of the module docstring — the rising branch
     of the master curve, then for a peaked curve its falling branch up to the fold, where
     the slip angle stops growing (beyond it no stable state carries the demand: the wheel
-    locks) — and evaluated at any slip angles by :meth:`at`.
+    locks) — and evaluated at any slip angles by :meth:`at`. Where no wheel carries a
+    longitudinal force the pure curve is evaluated instead, unless ``sampled`` asks for the
+    sampled curve whatever the demands (then a wheel state gives the same force in any
+    batch: its answer never depends on the states solved beside it).
     """
 
     def __new__(cls, tire: Tire, *args, **kwargs):
@@ -137,11 +140,11 @@ class CombinedCurve:
             return own(*args, **kwargs)
         return super().__new__(cls)
 
-    def __init__(self, tire: Tire, fz, demand, prepared=None):
+    def __init__(self, tire: Tire, fz, demand, prepared=None, sampled: bool = False):
         prepared = tire.prepare(fz) if prepared is None else prepared
         fz = prepared[0]
         fb = np.abs(np.broadcast_to(np.asarray(demand, dtype=float), np.shape(fz)))
-        self.pure = bool(np.all(fb == 0))
+        self.pure = not sampled and bool(np.all(fb == 0))
         self.tire, self.prepared = tire, prepared
         self.fz = fz
         self.sliding = tire.sliding * fz
@@ -225,6 +228,32 @@ class CombinedCurve:
         return fy, locked
 
     @property
+    def rising_end(self):
+        """Per wheel state, the slip angle (rad) up to which the side force does not decrease:
+        the end of the first run of non-decreasing samples (the interpolating cubic is
+        monotone where they are), at most the lock angle; −1 for the pure curve (unknown)."""
+        if self.pure:
+            return np.full(np.shape(self.fz), -1.0)
+        falls = np.diff(self.fy, axis=-1) < 0
+        last = np.where(falls.any(axis=-1), np.argmax(falls, axis=-1), self.fy.shape[-1] - 1)
+        end = np.take_along_axis(self.alpha, last[..., None], axis=-1)[..., 0]
+        return np.minimum(end, self.alpha_lock)
+
+    def over_rows(self, alphas, rows):
+        """(F_y, locked) of some wheel states only: ``rows`` indexes the flattened states,
+        ``alphas`` (len(rows), K) gives each its K slip angles (rad). The same values as
+        :meth:`over` gives those states."""
+        alphas = np.asarray(alphas, dtype=float)
+        if self.pure:
+            shape = np.shape(self.fz)
+            prepared = tuple(
+                None if p is None else np.broadcast_to(p, shape).reshape(-1)[rows][:, None] for p in self.prepared
+            )
+            fy = self.tire.lateral_at(alphas, prepared)
+            return fy, np.zeros(fy.shape, dtype=bool)
+        return self._evaluate_rows(alphas, rows)
+
+    @property
     def slopes(self):
         """Node slopes of the shape-preserving cubic through the samples (:func:`monotone_slopes`)."""
         return self._tables()[-1]
@@ -261,18 +290,18 @@ class CombinedCurve:
         table = np.empty((6, rows, k))
         m0, m1 = slopes[:, :-1] * h, slopes[:, 1:] * h
         table[0, :, :-1] = xp2[:, :-1]
-        table[1, :, :-1] = invh
-        table[2, :, :-1] = fp2[:, :-1]
-        table[3, :, :-1] = m0
-        table[4, :, :-1] = 3.0 * df - 2.0 * m0 - m1
-        table[5, :, :-1] = m0 + m1 - 2.0 * df
         if empty:  # an empty interval gives its right node (t = 1)
-            bad = ~ok
-            table[1, :, :-1][bad] = 0.0
-            table[2, :, :-1][bad] = fp2[:, 1:][bad]
-            table[3, :, :-1][bad] = 0.0
-            table[4, :, :-1][bad] = 0.0
-            table[5, :, :-1][bad] = 0.0
+            table[1, :, :-1] = np.where(ok, invh, 0.0)
+            table[2, :, :-1] = np.where(ok, fp2[:, :-1], fp2[:, 1:])
+            table[3, :, :-1] = np.where(ok, m0, 0.0)
+            table[4, :, :-1] = np.where(ok, 3.0 * df - 2.0 * m0 - m1, 0.0)
+            table[5, :, :-1] = np.where(ok, m0 + m1 - 2.0 * df, 0.0)
+        else:
+            table[1, :, :-1] = invh
+            table[2, :, :-1] = fp2[:, :-1]
+            table[3, :, :-1] = m0
+            table[4, :, :-1] = 3.0 * df - 2.0 * m0 - m1
+            table[5, :, :-1] = m0 + m1 - 2.0 * df
         table[0, :, -1] = xp2[:, -1]  # a query at the last node: held there
         table[1:, :, -1] = 0.0
         table[2, :, -1] = fp2[:, -1]
@@ -281,26 +310,36 @@ class CombinedCurve:
 
     def _evaluate(self, q, width):
         """(F_y, locked) at angles ``q`` (the states' shape plus a trailing axis)."""
-        keys, table, lo, hi, offset, rows, _ = self._tables()
-        shape = q.shape
+        rows = self._tables()[5]
+        fy, locked = self._evaluate_rows(q.reshape(rows, -1), None)
+        fy, locked = fy.reshape(q.shape), locked.reshape(q.shape)
+        if width == 1:
+            return fy[..., 0], locked[..., 0]
+        return fy, locked
+
+    def _evaluate_rows(self, q, rows):
+        """(F_y, locked) at angles ``q`` (R, K) of the flattened wheel states ``rows`` (all of
+        them, in order, when None)."""
+        keys, table, lo, hi, offset, _, _ = self._tables()
+        lock, sliding = self.alpha_lock.reshape(-1), self.sliding.reshape(-1)
+        if rows is not None:
+            lo, hi, offset, lock, sliding = lo[rows], hi[rows], offset[rows], lock[rows], sliding[rows]
         negative = q < 0
         signed = negative.any()
         mag = np.abs(q) if signed else q
-        x = np.minimum(np.maximum(mag.reshape(rows, -1), lo), hi)
+        x = np.minimum(np.maximum(mag, lo), hi)
         idx = np.searchsorted(keys, (x + offset).ravel(), side="right")
         idx -= 1
         c = table[:, idx]
         t = (x.ravel() - c[0]) * c[1]
         t = np.minimum(np.maximum(t, 0.0), 1.0)
         fy = c[2] + t * (c[3] + t * (c[4] + t * c[5]))
-        fy = fy.reshape(shape)
+        fy = fy.reshape(q.shape)
         if signed:
             fy = np.where(negative, -fy, fy)
-        locked = mag > self.alpha_lock[..., None]
+        locked = mag > lock[:, None]
         if locked.any():
-            fy = np.where(locked, self.sliding[..., None] * np.sin(q), fy)
-        if width == 1:
-            return fy[..., 0], locked[..., 0]
+            fy = np.where(locked, sliding[:, None] * np.sin(q), fy)
         return fy, locked
 
 

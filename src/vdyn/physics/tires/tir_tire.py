@@ -231,9 +231,10 @@ class TirTire(Tire):
         a = np.broadcast_to(np.where(after, alphas, alphas[peak]), values.shape)[..., ::-1]
         return np.tan(interp_rows(force, x, a))
 
-    def combined_curve(self, fz, demand, prepared=None):
-        """The wheel's side force against slip angle at a fixed braking or drive force."""
-        return TirCombinedCurve(self, fz, demand)
+    def combined_curve(self, fz, demand, prepared=None, sampled: bool = False):
+        """The wheel's side force against slip angle at a fixed braking or drive force
+        (``sampled``: read off the table even where no wheel carries a longitudinal force)."""
+        return TirCombinedCurve(self, fz, demand, sampled)
 
     # ---- notes --------------------------------------------------------------------------
     def range_notes(self) -> list[str]:
@@ -333,13 +334,13 @@ class TirCombinedCurve:
     other turn) gets the mirror image: the axle-mean tyre is odd in α.
     """
 
-    def __init__(self, tire: TirTire, fz, demand):
+    def __init__(self, tire: TirTire, fz, demand, sampled: bool = False):
         from vdyn.physics.tires.combined import monotone_slopes
 
         fz = np.maximum(np.asarray(fz, dtype=float), 0.0)
         fb = np.abs(np.broadcast_to(np.asarray(demand, dtype=float), fz.shape))
         self.tire, self.fz = tire, fz
-        self.pure = bool(np.all(fb == 0))
+        self.pure = not sampled and bool(np.all(fb == 0))
         fz_e, scale = tire._load(fz)
         self.scale = scale
         if self.pure:
@@ -393,6 +394,38 @@ class TirCombinedCurve:
         if self.pure:
             fy = self.tire.lateral_force(q, self.fz[..., None])
             return fy, np.zeros(fy.shape, dtype=bool)
+        return self._evaluate(q, self.fy, self.slopes, self.alpha_lock, self.locked_fy, self.scale)
+
+    @property
+    def rising_end(self):
+        """Per wheel state, the slip angle (rad) up to which the side force does not decrease
+        (the first run of non-decreasing samples: the shape-preserving cubic is monotone
+        there), at most the lock angle; −1 for the pure curve (unknown)."""
+        if self.pure:
+            return np.full(np.shape(self.fz), -1.0)
+        falls = np.diff(self.fy, axis=-1) < 0
+        last = np.where(falls.any(axis=-1), np.argmax(falls, axis=-1), self.fy.shape[-1] - 1)
+        return np.minimum(np.take_along_axis(self.alpha, last[..., None], axis=-1)[..., 0], self.alpha_lock)
+
+    def over_rows(self, alphas, rows):
+        """(F_y, locked) of the flattened wheel states ``rows`` at angles ``alphas``
+        (len(rows), K): the values :meth:`over` gives those states."""
+        alphas = np.asarray(alphas, dtype=float)
+        if self.pure:
+            fy = self.tire.lateral_force(alphas, self.fz.reshape(-1)[rows][:, None])
+            return fy, np.zeros(fy.shape, dtype=bool)
+        n = ALPHA_POINTS
+        return self._evaluate(
+            alphas,
+            self.fy.reshape(-1, n)[rows],
+            self.slopes.reshape(-1, n)[rows],
+            self.alpha_lock.reshape(-1)[rows],
+            self.locked_fy.reshape(-1, n)[rows],
+            self.scale.reshape(-1)[rows],
+        )
+
+    def _evaluate(self, q, fy_nodes, slopes, alpha_lock, locked_fy, scale):
+        """(F_y, locked) at angles ``q`` of wheel states with these node tables."""
         mag = np.abs(q)
         tire = self.tire
         tire._clip("ALP", mag, -np.inf, tire.alpha_end)  # beyond the range: the curve is held there
@@ -401,15 +434,23 @@ class TirCombinedCurve:
         pos = np.minimum(mag, tire.alpha_end) / step
         i = np.minimum(pos.astype(int), ALPHA_POINTS - 2)
         t = pos - i
-        f0, f1 = np.take_along_axis(self.fy, i, -1), np.take_along_axis(self.fy, i + 1, -1)
-        m0, m1 = np.take_along_axis(self.slopes, i, -1) * step, np.take_along_axis(self.slopes, i + 1, -1) * step
+        # the nodes of each angle's interval, gathered from the flattened tables
+        n = ALPHA_POINTS
+        lead = np.broadcast_shapes(fy_nodes.shape[:-1], i.shape[:-1])
+        flat = (np.arange(int(np.prod(lead, dtype=int))).reshape(lead + (1,)) * n + i).ravel()
+        nodes, node_slopes = (
+            np.broadcast_to(fy_nodes, lead + (n,)).reshape(-1),
+            np.broadcast_to(slopes, lead + (n,)).reshape(-1),
+        )
+        f0, f1 = nodes[flat].reshape(i.shape), nodes[flat + 1].reshape(i.shape)
+        m0, m1 = node_slopes[flat].reshape(i.shape) * step, node_slopes[flat + 1].reshape(i.shape) * step
         t2, t3 = t * t, t * t * t
         fy = ((2 * t3 - 3 * t2 + 1) * f0 + (t3 - 2 * t2 + t) * m0 + (-2 * t3 + 3 * t2) * f1 + (t3 - t2) * m1) * np.sign(
             q
         )
-        locked = mag > self.alpha_lock[..., None]
+        locked = mag > alpha_lock[..., None]
         if np.any(locked):
-            slide = self.locked_fy * self.scale[..., None]
+            slide = locked_fy * scale[..., None]
             sliding = (np.take_along_axis(slide, i, -1) * (1 - t) + np.take_along_axis(slide, i + 1, -1) * t) * np.sign(
                 q
             )
