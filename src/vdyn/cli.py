@@ -1,10 +1,9 @@
 """The ``vdyn`` command line. Each command wires spec -> calculator -> renderer in a few lines."""
 
-from __future__ import annotations
-
 import errno
 import inspect
 import sys
+from collections.abc import MutableMapping
 from typing import Annotated, Any
 
 import typer
@@ -29,14 +28,22 @@ def _plain_argument_help() -> None:
     except ImportError:  # pragma: no cover - a typer without these hooks keeps its own display
         return
 
-    def usage_name(self) -> str:
-        name = self.display_name_raw
+    def plain(self, name: str) -> str:
         if self.nargs != 1 and not name.endswith("..."):
             name += "..."
         return name if self.required else f"[{name}]"
 
-    if hasattr(TyperArgument, "_usage_display_name"):
-        setattr(TyperArgument, "_usage_display_name", usage_name)  # noqa: B010 - a method patched on the class
+    if hasattr(TyperArgument, "_usage_display_name"):  # typer 0.29
+        setattr(TyperArgument, "_usage_display_name", lambda self: plain(self, self.display_name_raw))  # noqa: B010
+    elif hasattr(TyperArgument, "make_metavar"):  # typer <= 0.28: the usage line is make_metavar(usage=True)
+        make_metavar = TyperArgument.make_metavar
+
+        def usage_metavar(self, ctx, *, usage: bool = False) -> str:
+            if usage and self.metavar is not None:
+                return plain(self, self.metavar)
+            return make_metavar(self, ctx, usage=usage)
+
+        setattr(TyperArgument, "make_metavar", usage_metavar)  # noqa: B010 - a method patched on the class
     if hasattr(TyperArgument, "display_type_rich"):
         setattr(TyperArgument, "display_type_rich", lambda self, ctx: None)  # noqa: B010
 
@@ -258,8 +265,9 @@ def _root(
 
 
 # ---- calculators ----------------------------------------------------------------------------
-# One typer command per entry of vdyn.commands.CALCULATORS, generated from its options: the
-# registry owns each option's name, default, range, unit kind and help. Help texts: click
+# One typer command per entry of vdyn.commands.CALCULATORS, generated from its options when it
+# is first looked up (_Commands): the registry owns each option's name, default, range, unit
+# kind and help. Help texts: click
 # rewraps paragraphs; a paragraph that starts with "\b" is printed as is, so an example
 # command line is never broken at a hyphen.
 
@@ -328,14 +336,49 @@ def _calculator_command(command: str, calculator) -> Any:
     return command_function
 
 
-def _register_calculators() -> None:
+def _calculator_click_command(command: str) -> Any:
+    """The click command of calculator ``command``, built by typer as a one-command app with the
+    settings of ``app`` (the parent context supplies -h/--help and the help width)."""
     from vdyn.commands import CALCULATORS
 
-    for command, calculator in CALCULATORS.items():
-        app.command(command, short_help=calculator.short_help)(_calculator_command(command, calculator))
+    calculator = CALCULATORS[command]
+    single = typer.Typer(add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None)
+    single.command(command, short_help=calculator.short_help)(_calculator_command(command, calculator))
+    return typer.main.get_command(single)
 
 
-_register_calculators()
+class _Commands(MutableMapping):
+    """The group's commands, name -> click command: the tools typer built with ``app``, and the
+    calculators (listed first), each built only when it is looked up. A one-off command line
+    builds the command it runs, not all of them (~15 ms); help and completion build them all."""
+
+    def __init__(self, tools: dict[str, Any]):
+        from vdyn.commands import CALCULATORS
+
+        self._built = dict(tools)
+        self._names = [*CALCULATORS, *tools]
+
+    def __getitem__(self, name: str) -> Any:
+        if name not in self._built:
+            if name not in self._names:
+                raise KeyError(name)
+            self._built[name] = _calculator_click_command(name)
+        return self._built[name]
+
+    def __setitem__(self, name: str, command: Any) -> None:
+        if name not in self._names:
+            self._names.append(name)
+        self._built[name] = command
+
+    def __delitem__(self, name: str) -> None:
+        self._names.remove(name)
+        self._built.pop(name, None)
+
+    def __iter__(self):
+        return iter(list(self._names))
+
+    def __len__(self) -> int:
+        return len(self._names)
 
 
 # ---- tools ---------------------------------------------------------------------------------
@@ -647,10 +690,12 @@ _COMMAND = None
 
 
 def _click_command():
-    """The click command typer builds from ``app``, built once per process."""
+    """The click group typer builds from ``app``, built once per process; its calculators are
+    built on first use (:class:`_Commands`)."""
     global _COMMAND
     if _COMMAND is None:
         _COMMAND = typer.main.get_command(app)
+        _COMMAND.commands = _Commands(dict(_COMMAND.commands))
     return _COMMAND
 
 
@@ -704,17 +749,37 @@ def _dispatch(args: list[str], debug: bool) -> int:
         return 3
 
 
+def _no_plugin_loader() -> None:
+    """With plugins disabled, pydantic's plugin loader returns none, but importing it imports
+    importlib.metadata (email, zipfile …: ~10 ms of a one-off command). Stand in for that
+    module (pydantic imports only ``get_plugins`` from it) with one that returns none too."""
+    import os
+
+    if os.environ.get("PYDANTIC_DISABLE_PLUGINS") not in ("__all__", "1", "true"):
+        return
+    name = "pydantic.plugin._loader"
+    if name not in sys.modules:
+        import types
+
+        loader = types.ModuleType(name, "pydantic plugins, disabled (vdyn.cli)")
+        loader.get_plugins = lambda: ()  # type: ignore[attr-defined]
+        sys.modules[name] = loader
+
+
 def main() -> None:
     """Console-script entry point: the exit status of :func:`run_cli`.
 
     Without --debug, warnings (numpy's floating-point ones) never reach the terminal: the
     answer they concern is reported as null with a note instead.
     """
+    import os
     import warnings
 
+    # The spec models are vdyn's own: no third-party pydantic plugin instruments them, so
+    # pydantic need not scan every installed distribution's entry points for one (~3 ms).
+    os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
+    _no_plugin_loader()
     if sys.stderr is None:  # stderr closed: nowhere to report, but never crash on it
-        import os
-
         sys.stderr = open(os.devnull, "w")  # noqa: SIM115
     with warnings.catch_warnings():
         if "--debug" not in sys.argv:
