@@ -749,23 +749,6 @@ def _dispatch(args: list[str], debug: bool) -> int:
         return 3
 
 
-def _no_plugin_loader() -> None:
-    """With plugins disabled, pydantic's plugin loader returns none, but importing it imports
-    importlib.metadata (email, zipfile …: ~10 ms of a one-off command). Stand in for that
-    module (pydantic imports only ``get_plugins`` from it) with one that returns none too."""
-    import os
-
-    if os.environ.get("PYDANTIC_DISABLE_PLUGINS") not in ("__all__", "1", "true"):
-        return
-    name = "pydantic.plugin._loader"
-    if name not in sys.modules:
-        import types
-
-        loader = types.ModuleType(name, "pydantic plugins, disabled (vdyn.cli)")
-        loader.get_plugins = lambda: ()  # type: ignore[attr-defined]
-        sys.modules[name] = loader
-
-
 def main() -> None:
     """Console-script entry point: the exit status of :func:`run_cli`.
 
@@ -778,7 +761,6 @@ def main() -> None:
     # The spec models are vdyn's own: no third-party pydantic plugin instruments them, so
     # pydantic need not scan every installed distribution's entry points for one (~3 ms).
     os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
-    _no_plugin_loader()
     if sys.stderr is None:  # stderr closed: nowhere to report, but never crash on it
         sys.stderr = open(os.devnull, "w")  # noqa: SIM115
     with warnings.catch_warnings():
