@@ -170,12 +170,11 @@ def test_validate():
 )
 def test_heavy_modules_are_not_imported(command, spec, tmp_path):
     """A closed-form CSV run imports neither scipy, matplotlib nor rich (tables only), nor pint
-    once the spec's units are in the unit-factor cache (the first run fills it, with pint), nor
-    importlib.metadata (the version is a constant; pydantic's plugin search is off)."""
+    once the spec's units are in the unit-factor cache (the first run fills it, with pint)."""
     code = (
         f"import sys; from vdyn.cli import main; sys.argv = ['vdyn', {command!r}, {spec!r}, '-f', 'csv']\n"
         "try:\n    main()\nexcept SystemExit:\n    pass\n"
-        "heavy = sorted(m for m in ('scipy', 'matplotlib', 'rich', 'pint', 'importlib.metadata') if m in sys.modules)\n"
+        "heavy = sorted(m for m in ('scipy', 'matplotlib', 'rich', 'pint') if m in sys.modules)\n"
         "print('HEAVY', heavy, file=sys.stderr)"
     )
     env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path)}
@@ -375,6 +374,15 @@ def test_every_calculator_on_every_bundled_vehicle(command, tmp_path):
             assert proc.returncode == 2 and "needs it" not in proc.stderr, (command, path, proc.stderr)
             assert "a valve has no single front share" in proc.stderr or "missing" in proc.stderr, proc.stderr
     assert ran, f"{command} runs on no bundled vehicle"
+
+
+def test_the_installed_metadata_has_the_packages_version():
+    # one source: pyproject.toml reads vdyn.__version__, so the installed metadata agrees
+    from importlib.metadata import version
+
+    import vdyn
+
+    assert version("vdyn") == vdyn.__version__
 
 
 def test_option_errors_carry_the_plain_name_and_the_cli_writes_the_flag():
