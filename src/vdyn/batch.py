@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from vdyn.result import Column
+from vdyn.result import Column, Result, finite_or_none
 from vdyn.units import QUANTITIES
 
 #: Lines formatted at once (bounds the memory of a large sweep).
@@ -75,6 +75,30 @@ class BatchResult:
             if text not in out:
                 out.append(text)
         return out
+
+    def result(self, point: int = 0) -> Result:
+        """One point as the :class:`~vdyn.result.Result` of a one-off run: numbers as floats
+        (None where not finite), texts as they are, the notes of that point."""
+
+        def value(column: Column, v: Any) -> Any:
+            x = _per_point(v, self.points)[point]
+            return finite_or_none(x) if column.kind in NUMERIC_KINDS else x
+
+        def cell(column: Column, v: Any, row: int) -> Any:
+            if not isinstance(v, np.ndarray):
+                return v[row]
+            a = v[point if v.shape[0] > 1 else 0] if v.ndim == 2 else v
+            return finite_or_none(a[row])
+
+        return Result(
+            self.command,
+            self.vehicle,
+            self.source,
+            [(c, value(c, v)) for c, v in self.summary],
+            self.columns,
+            [[cell(c, v, j) for c, v in zip(self.columns, self.rows, strict=True)] for j in range(self.nrows)],
+            self.point_notes(point, point + 1)[0],
+        )
 
     def point_notes(self, start: int, stop: int) -> list[list[str]]:
         """The notes of each point in ``start:stop``, in the per-point order."""

@@ -6,7 +6,7 @@ import numpy as np
 
 from vdyn.calculators.needs import AXLE_LOADS, CG_HEIGHT, ROAD_MU, Need, known, require
 from vdyn.physics import braking as phys
-from vdyn.result import Column, Result, finite_or_none
+from vdyn.result import Column, Result
 from vdyn.vehicle import Vehicle
 
 NEEDS = (
@@ -63,87 +63,11 @@ class BrakeSystem:
 
 
 def brake_efficiency(vehicle: Vehicle, *, mu: float | None, pressures: list[float]) -> Result:
-    """Gillespie eqs 3-21 … 3-33 over a list of front application pressures."""
-    require(vehicle, "brake-efficiency", NEEDS, mu=mu)
-    mu = vehicle.road_mu if mu is None else mu
-    assert mu is not None
-    car = vehicle
-    brakes = BrakeSystem(vehicle)
+    """Gillespie eqs 3-21 … 3-33 over a list of front application pressures.
 
-    p = np.asarray(pressures, dtype=float)
-    rear_p, ff, fr = brakes.forces(p)
-    decel = phys.deceleration_g(ff, fr, car.weight)
-    decel_si = phys.deceleration(ff, fr, car.mass)
-    wf, wr = phys.braking_axle_loads(car.front.static_load, car.rear.static_load, car.cg_height, car.wheelbase, decel)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        mu_f = np.where(wf > 0, ff / wf, np.nan)
-        mu_r = np.where(wr > 0, fr / wr, np.nan)
-    eff = phys.braking_efficiency(decel, mu_f, mu_r)
-    notes: list[str] = []
-    lifted = wr <= 0
-    if np.any(lifted):
-        notes.append(
-            "the rear wheels lift at the highest pressures (the car would pitch over): "
-            "loads, braking coefficients and efficiency are left empty there"
-        )
-    rows = [
-        [
-            float(p[i]),
-            float(rear_p[i]),
-            float(ff[i]),
-            float(fr[i]),
-            float(decel_si[i]),
-            *(
-                [None] * 5
-                if lifted[i]
-                else [
-                    float(wf[i]),
-                    float(wr[i]),
-                    finite_or_none(mu_f[i]),
-                    finite_or_none(mu_r[i]),
-                    finite_or_none(eff[i]),
-                ]
-            ),
-        ]
-        for i in range(p.size)
-    ]
-
-    # First lockup, solved exactly on the piecewise-linear pressure map (eqs 3-23/3-24).
-    xs = np.asarray(brakes.breakpoints())
-    _, bf, br = brakes.forces(xs)
-    margin_f, margin_r = phys.lockup_margins(
-        bf, br, car.front.static_load, car.rear.static_load, car.cg_height, car.wheelbase, mu
-    )
-    p_front = phys.first_root_piecewise_linear(xs, margin_f)
-    p_rear = phys.first_root_piecewise_linear(xs, margin_r)
-    candidates = [x for x in (p_front, p_rear) if x is not None]
-    if not candidates:
-        axle = p_lock = decel_lock = eff_lock = None
-        notes.append("no axle locks at any pressure")
-    else:
-        p_lock = min(candidates)
-        if p_front is not None and p_rear is not None and abs(p_front - p_rear) <= 1e-9 * max(p_lock, 1.0):
-            axle = "both"
-        else:
-            axle = "front" if p_lock == p_front else "rear"
-        _, lf, lr = brakes.forces(p_lock)
-        d = float(phys.deceleration_g(lf, lr, car.weight))
-        decel_lock = float(phys.deceleration(lf, lr, car.mass))
-        eff_lock = d / mu  # the locking axle's braking coefficient equals mu there
-    summary = [
-        (Column("first_lockup_axle", "text"), axle),
-        (Column("lockup_pressure", "pressure"), p_lock),
-        (Column("lockup_deceleration", "acceleration"), decel_lock),
-        (Column("efficiency_at_lockup", "percent"), eff_lock),
-        (
-            Column("ideal_front_share"),
-            float(
-                phys.ideal_front_share(car.front.static_load, car.rear.static_load, car.cg_height, car.wheelbase, mu)
-            ),
-        ),
-        (Column("mu"), mu),
-    ]
-    return Result("brake-efficiency", vehicle.name, vehicle.source, summary, COLUMNS, rows, notes)
+    The one-off run is the sweep's array form (:func:`brake_efficiency_batch`) at one point: one
+    implementation, so a sweep and a single run cannot disagree."""
+    return brake_efficiency_batch(vehicle, 1, mu=mu, pressures=pressures).result(0)
 
 
 def first_roots(xs, ys):
