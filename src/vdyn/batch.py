@@ -50,6 +50,7 @@ class BatchResult:
     nrows: int
     note_masks: list[tuple[Any, Any]] = field(default_factory=list)
     context: list[tuple[Column, Any]] = field(default_factory=list)
+    plot_data: dict[str, Any] = field(default_factory=dict)  # of a one-point result (--plot), never written
 
     def _mask(self, mask: Any) -> np.ndarray:
         return np.broadcast_to(np.asarray(mask, dtype=bool).ravel(), (self.points,))
@@ -98,6 +99,7 @@ class BatchResult:
             self.columns,
             [[cell(c, v, j) for c, v in zip(self.columns, self.rows, strict=True)] for j in range(self.nrows)],
             self.point_notes(point, point + 1)[0],
+            plot_data=self.plot_data,
         )
 
     def point_notes(self, start: int, stop: int) -> list[list[str]]:
