@@ -51,6 +51,7 @@ class BatchResult:
     note_masks: list[tuple[Any, Any]] = field(default_factory=list)
     context: list[tuple[Column, Any]] = field(default_factory=list)
     plot_data: dict[str, Any] = field(default_factory=dict)  # of a one-point result (--plot), never written
+    side_by_side: bool = False  # of the one-off result (Result.side_by_side)
 
     def _mask(self, mask: Any) -> np.ndarray:
         return np.broadcast_to(np.asarray(mask, dtype=bool).ravel(), (self.points,))
@@ -100,6 +101,7 @@ class BatchResult:
             [[cell(c, v, j) for c, v in zip(self.columns, self.rows, strict=True)] for j in range(self.nrows)],
             self.point_notes(point, point + 1)[0],
             plot_data=self.plot_data,
+            side_by_side=self.side_by_side,
         )
 
     def point_notes(self, start: int, stop: int) -> list[list[str]]:

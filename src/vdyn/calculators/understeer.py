@@ -15,7 +15,7 @@ from vdyn.calculators.cornering import (
 )
 from vdyn.calculators.needs import AXLE_LOADS, known, require
 from vdyn.physics import understeer as phys
-from vdyn.result import Column, Result, finite_or_none
+from vdyn.result import Column, Result
 from vdyn.units import display_size
 from vdyn.vehicle import Vehicle
 
@@ -106,90 +106,22 @@ def budget(vehicle: Vehicle, ay_ref: float, notes: list[str]):
 
 
 def understeer(vehicle: Vehicle, *, radius: float, speeds: list[float], ay: float) -> Result:
-    """Gillespie ch. 6 steady-state cornering: the understeer gradient and its budget."""
-    require(vehicle, "understeer", NEEDS)
-    require_positive_stiffness(vehicle)
-    notes: list[str] = []
-    v = np.asarray(speeds, dtype=float)
-    terms, front, rear, roll, cf, cr = budget(vehicle, ay, notes)
-    d_front, d_rear = phys.axle_compliance(front), phys.axle_compliance(rear)
-    k = d_front - d_rear
-    L, a, b = known(vehicle.wheelbase), known(vehicle.a), known(vehicle.b)
-    wf, wr = known(vehicle.front.static_load), known(vehicle.rear.static_load)
+    """Gillespie ch. 6 steady-state cornering: the understeer gradient and its budget.
 
-    if abs(k) < NEUTRAL_TOLERANCE:
-        steer_class, k_class = "neutral", 0.0
-    else:
-        steer_class, k_class = ("understeer" if k > 0 else "oversteer"), k
-    v_char = phys.characteristic_speed(L, k_class)
-    v_crit = phys.critical_speed(L, k_class)
-    # static margin and sideslip from the same effective axle compliances as K
-    e, margin = phys.static_margin(a, b, wf, wr, d_front, d_rear)
-    if e is None:
-        notes.append("static margin is empty: an axle's effective cornering compliance is not positive")
-
-    ay_rows = v**2 / radius
-    a_gain = phys.lateral_acceleration_gain(v, L, k)
-    r_gain = phys.yaw_velocity_gain(v, L, k)
-    ratio = vehicle.steering_ratio
-
-    def handwheel(i):
-        """Handwheel angle and steering sensitivity (a_y per handwheel angle), with a ratio."""
-        if ratio is None:
-            return [None, None]
-        steer = float(phys.steer_angle(L, radius, k, ay_rows[i]))
-        gain = finite_or_none(a_gain[i])
-        return [ratio * steer, None if gain is None else gain / ratio]
-
-    if np.any(~np.isfinite(a_gain)):
-        notes.append("gains are empty at and above the critical speed (no stable steady state)")
-    rows = [
-        [
-            float(v[i]),
-            float(phys.steer_angle(L, radius, k, ay_rows[i])),
-            L / radius,
-            float(ay_rows[i]),
-            finite_or_none(a_gain[i]),
-            finite_or_none(r_gain[i]),
-            float(phys.sideslip_angle(v[i], radius, b, d_rear)),
-            *handwheel(i),
-        ]
-        for i in range(v.size)
-    ]
-    if vehicle.front.track is not None:
-        inner, outer = phys.ackermann_wheel_angles(L, radius, vehicle.front.track)
-    else:
-        inner = outer = None
-        notes.append("Ackermann wheel angles need geometry.front_track")
-
-    summary = [
-        (Column("understeer_gradient", "gradient"), k),
-        (Column("steer_class", "text"), steer_class),
-        (Column("characteristic_speed", "speed"), v_char),
-        (Column("critical_speed", "speed"), v_crit),
-        (Column("static_margin"), margin),
-        (Column("neutral_steer_point_behind_cg", "length"), e),
-        (Column("front_cornering_stiffness", "cornering_stiffness"), cf),
-        (Column("rear_cornering_stiffness", "cornering_stiffness"), cr),
-        *[(Column(f"gradient_{name}", "gradient"), value) for name, value in terms.items()],
-        (Column("roll_gradient", "gradient"), roll),
-        (Column("radius", "length"), radius),
-        (Column("ackermann_inner_angle", "angle"), inner),
-        (Column("ackermann_outer_angle", "angle"), outer),
-        (Column("handwheel_understeer_gradient", "gradient"), None if ratio is None else ratio * k),
-    ]
-    if ratio is None:
-        notes.append("handwheel angle and steering sensitivity need steering.ratio")
-    notes.extend(tir_notes(front=vehicle.front.tires.tir_tire, rear=vehicle.rear.tires.tir_tire))
-    return Result("understeer", vehicle.name, vehicle.source, summary, COLUMNS, rows, notes, side_by_side=True)
+    The one-off run is the sweep's array form (:func:`understeer_batch`) at one point."""
+    batch = understeer_batch(vehicle, 1, radius=radius, speeds=speeds, ay=ay)
+    assert batch is not None  # one point is always covered
+    return batch.result(0)
 
 
 def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: list[float], ay: float):
     """:func:`understeer` of every point of a sweep at once (:mod:`vdyn.batch`): the vehicle's
     swept values are arrays of shape (points, 1); the same budget, rows and notes.
 
-    Covers tyres whose cornering stiffness does not depend on load (no load-transfer term)
-    and no .tir file; otherwise None, and the sweep runs point by point.
+    Over several points it covers tyres whose cornering stiffness does not depend on load (no
+    load-transfer term) and no .tir file (whose range notes are the file's, not a point's);
+    otherwise None, and the sweep runs point by point. One point (the one-off run) is always
+    covered.
     """
     from vdyn.batch import BatchResult
     from vdyn.physics import loads
@@ -198,8 +130,13 @@ def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: li
     fa, ra = vehicle.front, vehicle.rear
     ft, rt = fa.tires, ra.tires
     tires = (ft, rt)
-    if any(t.tir_tire is not None or t.table is not None or t.model_name in ("table", "tir") for t in tires):
+    load_dependent = any(
+        t.tir_tire is not None or t.table is not None or t.model_name in ("table", "tir") for t in tires
+    )
+    if load_dependent and points > 1:
         return None
+    if points == 1:
+        require_positive_stiffness(vehicle)
 
     def grid(x) -> np.ndarray:
         return np.broadcast_to(np.asarray(x, dtype=float), (points, 1))
@@ -229,6 +166,23 @@ def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: li
                 "roll steer / camber terms are 0: the roll gradient needs mass.cg_height and both roll stiffnesses",
             )
         )
+    llt_front: object = 0.0
+    llt_rear: object = 0.0
+    if load_dependent:  # one point: the load-transfer term of the tyres' stiffness against load
+        if vehicle.transfer_model is None:
+            notes.append(
+                (
+                    True,
+                    "load-transfer term is 0: it needs mass.cg_height, both tracks and roll stiffnesses "
+                    "or suspension.lateral_transfer_front_share",
+                )
+            )
+        else:
+            dff, dfr = (float(x) for x in vehicle.lateral_transfer(ay))
+            if dff >= wf / 2 or dfr >= wr / 2:
+                notes.append((True, "an inner wheel lifts at the --ay of the load-transfer term"))
+            llt_front = phys.gradient_load_transfer(wf, cf, ft.stiffness(wf / 2 + dff), ft.stiffness(wf / 2 - dff))
+            llt_rear = phys.gradient_load_transfer(wr, cr, rt.stiffness(wr / 2 + dfr), rt.stiffness(wr / 2 - dfr))
     k_at: object = 0.0
     if ft.pneumatic_trail:
         if vehicle.steering_stiffness is None:
@@ -239,7 +193,7 @@ def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: li
         "tires": phys.gradient_tires(wf, 0.0, 2 * cf, 1.0),
         "camber": phys.gradient_camber(ft.camber_stiffness / cf, 0.0, fa.camber_per_roll, 0.0, phi),
         "roll_steer": phys.gradient_roll_steer(fa.roll_steer, 0.0, phi),
-        "load_transfer": 0.0,
+        "load_transfer": llt_front,
         "compliance_steer": phys.gradient_compliance_steer(fa.compliance_steer, 0.0, wf, 0.0),
         "aligning_torque": k_at,
     }
@@ -247,7 +201,7 @@ def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: li
         "tires": -phys.gradient_tires(0.0, wr, 1.0, 2 * cr),
         "camber": -phys.gradient_camber(0.0, rt.camber_stiffness / cr, 0.0, ra.camber_per_roll, phi),
         "roll_steer": -phys.gradient_roll_steer(0.0, ra.roll_steer, phi),
-        "load_transfer": 0.0,
+        "load_transfer": llt_rear,
         "compliance_steer": -phys.gradient_compliance_steer(0.0, ra.compliance_steer, 0.0, wr),
         "aligning_torque": 0.0,
     }
@@ -323,4 +277,7 @@ def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: li
     ]
     if ratio is None:
         notes.append((True, "handwheel angle and steering sensitivity need steering.ratio"))
-    return BatchResult("understeer", vehicle.name, vehicle.source, points, summary, COLUMNS, rows, n, notes)
+    notes += [(True, note) for note in tir_notes(front=ft.tir_tire, rear=rt.tir_tire)]
+    result = BatchResult("understeer", vehicle.name, vehicle.source, points, summary, COLUMNS, rows, n, notes)
+    result.side_by_side = True
+    return result
