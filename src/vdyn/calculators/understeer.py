@@ -9,8 +9,6 @@ import numpy as np
 from vdyn.calculators.cornering import (
     STIFFNESS,
     require_positive_stiffness,
-    roll_notes,
-    static_tire_stiffness,
     tir_notes,
 )
 from vdyn.calculators.needs import AXLE_LOADS, known, require
@@ -36,73 +34,33 @@ COLUMNS = [
 ]
 
 
+def stiffness_depends_on_load(vehicle: Vehicle) -> bool:
+    """Some axle's cornering stiffness depends on its load (a stiffness table, measured curves,
+    a .tir file): lateral load transfer then adds an understeer term."""
+    return any(
+        t.tir_tire is not None or t.table is not None or t.model_name in ("table", "tir")
+        for t in (vehicle.front.tires, vehicle.rear.tires)
+    )
+
+
 def budget(vehicle: Vehicle, ay_ref: float, notes: list[str]):
-    """Every understeer contribution per axle (rad/(m/s²)), the roll gradient, and the per-tyre
-    static cornering stiffnesses (front, rear) for one vehicle; why a term is 0 goes to ``notes``.
+    """:func:`axle_budget` of one vehicle as floats (``transient``'s axle compliances): returns
+    (terms, front, rear, roll, cf, cr), why a term is 0 appended to ``notes``."""
+    tires = (vehicle.front.tires, vehicle.rear.tires)
+    load_dependent = any(
+        t.tir_tire is not None or t.table is not None or t.model_name in ("table", "tir") for t in tires
+    )
+    parts = axle_budget(vehicle, ay_ref, 1, load_dependent)
+    assert parts is not None  # the caller checked the stiffness (require_positive_stiffness)
+    front, rear, roll, cf, cr, masks = parts
+    notes += [text for mask, text in masks if np.any(mask)]
 
-    Returns (terms, front, rear, roll, cf, cr): ``front``/``rear`` are each axle's own parts
-    of the budget (its effective cornering compliance, summed), ``terms`` their differences.
-    """
-    fa, ra = vehicle.front, vehicle.rear
-    ft, rt = fa.tires, ra.tires
-    cf, cr = static_tire_stiffness(vehicle)
-    wf, wr = known(fa.static_load), known(ra.static_load)
-    roll = vehicle.roll_gradient
-    notes += roll_notes(vehicle)
-    uses_roll = any(v != 0 for v in (fa.roll_steer, ra.roll_steer, fa.camber_per_roll, ra.camber_per_roll))
-    if roll is None and uses_roll:
-        notes.append(
-            "roll steer / camber terms are 0: the roll gradient needs mass.cg_height and both roll stiffnesses"
-        )
-    phi = roll or 0.0
+    def one(x) -> float:
+        return float(np.ravel(x)[0])
 
-    llt_front = llt_rear = 0.0
-    load_dependent = any(t.table is not None or t.model_name in ("table", "tir") for t in (ft, rt))
-    if load_dependent:
-        if vehicle.transfer_model is None:
-            notes.append(
-                "load-transfer term is 0: it needs mass.cg_height, both tracks and roll stiffnesses "
-                "or suspension.lateral_transfer_front_share"
-            )
-        else:
-            dff, dfr = (float(x) for x in vehicle.lateral_transfer(ay_ref))
-            if dff >= wf / 2 or dfr >= wr / 2:
-                notes.append("an inner wheel lifts at the --ay of the load-transfer term")
-            llt_front = float(
-                phys.gradient_load_transfer(wf, cf, ft.stiffness(wf / 2 + dff), ft.stiffness(wf / 2 - dff))
-            )
-            llt_rear = float(
-                phys.gradient_load_transfer(wr, cr, rt.stiffness(wr / 2 + dfr), rt.stiffness(wr / 2 - dfr))
-            )
-
-    k_at = 0.0
-    if ft.pneumatic_trail:
-        if vehicle.steering_stiffness is None:
-            notes.append("aligning-torque term is 0: it needs steering.stiffness")
-        else:
-            k_at = phys.gradient_aligning_torque(wf, ft.pneumatic_trail, vehicle.steering_stiffness)
-
-    # each axle's part: the two-axle formulas with the other axle's data zeroed
-    front = {
-        "tires": phys.gradient_tires(wf, 0.0, 2 * cf, 1.0),
-        "camber": phys.gradient_camber(ft.camber_stiffness / cf, 0.0, fa.camber_per_roll, 0.0, phi),
-        "roll_steer": phys.gradient_roll_steer(fa.roll_steer, 0.0, phi),
-        "load_transfer": llt_front,
-        "compliance_steer": phys.gradient_compliance_steer(fa.compliance_steer, 0.0, wf, 0.0),
-        "aligning_torque": k_at,
-    }
-    rear = {
-        "tires": -phys.gradient_tires(0.0, wr, 1.0, 2 * cr),
-        "camber": -phys.gradient_camber(0.0, rt.camber_stiffness / cr, 0.0, ra.camber_per_roll, phi),
-        "roll_steer": -phys.gradient_roll_steer(0.0, ra.roll_steer, phi),
-        "load_transfer": llt_rear,
-        "compliance_steer": -phys.gradient_compliance_steer(0.0, ra.compliance_steer, 0.0, wr),
-        "aligning_torque": 0.0,
-    }
-    front = {k: float(v) for k, v in front.items()}
-    rear = {k: float(v) for k, v in rear.items()}
+    front, rear = {k: one(v) for k, v in front.items()}, {k: one(v) for k, v in rear.items()}
     terms = {k: front[k] - rear[k] for k in front}
-    return terms, front, rear, roll, cf, cr
+    return terms, front, rear, None if roll is None or np.isnan(one(roll)) else one(roll), one(cf), one(cr)
 
 
 def understeer(vehicle: Vehicle, *, radius: float, speeds: list[float], ay: float) -> Result:
@@ -114,29 +72,22 @@ def understeer(vehicle: Vehicle, *, radius: float, speeds: list[float], ay: floa
     return batch.result(0)
 
 
-def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: list[float], ay: float):
-    """:func:`understeer` of every point of a sweep at once (:mod:`vdyn.batch`): the vehicle's
-    swept values are arrays of shape (points, 1); the same budget, rows and notes.
+def axle_budget(vehicle: Vehicle, ay_ref: float, points: int, load_dependent: bool):
+    """Every understeer contribution of each axle (rad/(m/s²)) over the points of a sweep
+    (shape (points, 1) where a swept value enters), the roll gradient, the per-tyre static
+    cornering stiffnesses (front, rear) and the notes as (mask over points, text); None where
+    a tyre's stiffness is not positive at some point. ``load_dependent``: the tyres' stiffness
+    depends on load, so the lateral load transfer at ``ay_ref`` (m/s²) adds a term (one point).
 
-    Over several points it covers tyres whose cornering stiffness does not depend on load (no
-    load-transfer term) and no .tir file (whose range notes are the file's, not a point's);
-    otherwise None, and the sweep runs point by point. One point (the one-off run) is always
-    covered.
+    Each axle's part is the two-axle formula with the other axle's data zeroed (Gillespie
+    eq. 6-15 … 6-50's terms: tyres, camber, roll steer, load transfer, compliance steer,
+    aligning torque).
     """
-    from vdyn.batch import BatchResult
     from vdyn.physics import loads
 
-    require(vehicle, "understeer", NEEDS)
     fa, ra = vehicle.front, vehicle.rear
     ft, rt = fa.tires, ra.tires
-    tires = (ft, rt)
-    load_dependent = any(
-        t.tir_tire is not None or t.table is not None or t.model_name in ("table", "tir") for t in tires
-    )
-    if load_dependent and points > 1:
-        return None
-    if points == 1:
-        require_positive_stiffness(vehicle)
+    ay = ay_ref
 
     def grid(x) -> np.ndarray:
         return np.broadcast_to(np.asarray(x, dtype=float), (points, 1))
@@ -205,6 +156,37 @@ def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: li
         "compliance_steer": -phys.gradient_compliance_steer(0.0, ra.compliance_steer, 0.0, wr),
         "aligning_torque": 0.0,
     }
+    return front, rear, roll, cf, cr, notes
+
+
+def understeer_batch(vehicle: Vehicle, points: int, *, radius: float, speeds: list[float], ay: float):
+    """:func:`understeer` of every point of a sweep at once (:mod:`vdyn.batch`): the vehicle's
+    swept values are arrays of shape (points, 1); the same budget, rows and notes.
+
+    Over several points it covers tyres whose cornering stiffness does not depend on load (no
+    load-transfer term) and no .tir file (whose range notes are the file's, not a point's);
+    otherwise None, and the sweep runs point by point. One point (the one-off run) is always
+    covered.
+    """
+    from vdyn.batch import BatchResult
+
+    require(vehicle, "understeer", NEEDS)
+    fa, ra = vehicle.front, vehicle.rear
+    ft, rt = fa.tires, ra.tires
+    load_dependent = stiffness_depends_on_load(vehicle)
+    if load_dependent and points > 1:
+        return None
+    if points == 1:
+        require_positive_stiffness(vehicle)
+
+    def grid(x) -> np.ndarray:
+        return np.broadcast_to(np.asarray(x, dtype=float), (points, 1))
+
+    parts = axle_budget(vehicle, ay, points, load_dependent)
+    if parts is None:
+        return None
+    front, rear, roll, cf, cr, notes = parts
+    wf, wr = known(fa.static_load), known(ra.static_load)
     terms = {k: front[k] - rear[k] for k in front}
     d_front, d_rear = sum(front.values()), sum(rear.values())  # phys.axle_compliance, per point
     k = d_front - d_rear
