@@ -12,6 +12,7 @@ as Python writes that float (``repr``), empty (CSV) or null (JSON) where it is n
 from __future__ import annotations
 
 import csv
+import functools
 import io
 import json
 from dataclasses import dataclass, field
@@ -166,7 +167,13 @@ def _three(strip: bool) -> np.ndarray:
 
 
 #: rows 0-999: i as three digits; rows 1000-1999: the same without trailing zeros (0: none)
-_DIGITS = np.ascontiguousarray(np.vstack([_three(False), _three(True)])).view("V3").ravel()
+@functools.cache
+def _digit_table() -> np.ndarray:
+    """Three-digit groups 000 … 999, as written and with trailing zeros stripped (built on the
+    first sweep, not at import: a one-off run never needs it)."""
+    return np.ascontiguousarray(np.vstack([_three(False), _three(True)])).view("V3").ravel()
+
+
 _ZERO, _DOT = ord("0"), ord(".")
 
 
@@ -198,10 +205,11 @@ def repr_bytes(x: np.ndarray) -> np.ndarray:
     lo = (mf - hi * 1000.0).astype(np.intp)
     hi = hi.astype(np.intp)
     digits = np.empty((n, 4), dtype="V3")  # full high, full low, stripped high, stripped low
-    digits[:, 0] = _DIGITS[hi]
-    digits[:, 1] = _DIGITS[lo]
-    digits[:, 2] = _DIGITS[hi + np.where(lo == 0, 1000, 0)]
-    digits[:, 3] = _DIGITS[lo + 1000]
+    table = _digit_table()
+    digits[:, 0] = table[hi]
+    digits[:, 1] = table[lo]
+    digits[:, 2] = table[hi + np.where(lo == 0, 1000, 0)]
+    digits[:, 3] = table[lo + 1000]
     raw = digits.view(np.uint8).reshape(n, 12)
     full, strip = raw[:, :6], raw[:, 6:]
     usual = ~zero & ~odd
