@@ -43,7 +43,7 @@ lint: install
 	$(BIN)/mypy
 
 test: compile lint
-	$(BIN)/python -m pytest
+	env -u PYTHONDONTWRITEBYTECODE $(BIN)/python -m pytest
 
 # All 10 016 generated hostile inputs (make test runs 30 % of them).
 fuzz: compile

@@ -357,7 +357,8 @@ def test_every_calculator_on_every_bundled_vehicle(command, tmp_path):
     sedan = tmp_path / "template-sedan.toml"  # the one car with steering-axis geometry
     sedan.write_text(template_text("sedan"))
     ran = 0
-    for path in [*sorted(glob.glob(str(VEHICLES / "*.toml"))), str(sedan)]:
+    extra = [str(sedan)] if command == "steering-torque" else []  # the one command that needs it
+    for path in [*sorted(glob.glob(str(VEHICLES / "*.toml"))), *extra]:
         lacking = missing(Vehicle.from_spec(load_spec(path)), needs, kwargs)  # what its NEEDS table says
         proc = vdyn_fast(command, path, "-f", "json", *REQUIRED.get(command, ()))
         assert "Traceback" not in proc.stderr and "Warning" not in proc.stderr, (command, path, proc.stderr)

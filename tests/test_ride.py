@@ -156,7 +156,8 @@ def test_centres_on_opposite_sides(car):
     modes = phys.bounce_pitch_modes(kf, kr, m, m * di * a * b, a, b)
     if math.isfinite(modes["bounce_center"]) and abs(kr * b - kf * a) > 1e-6 * kf * a:
         assert modes["bounce_center"] * modes["pitch_center"] == pytest.approx(-di * a * b, rel=1e-6)
-    assert abs(modes["bounce_center"]) >= abs(modes["pitch_center"])
+    if math.isfinite(modes["pitch_center"]):  # NaN: uncoupled (K_f·a = K_r·b), no finite centres
+        assert abs(modes["bounce_center"]) >= abs(modes["pitch_center"])
 
 
 @settings(max_examples=40, deadline=None)

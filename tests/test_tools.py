@@ -111,10 +111,13 @@ def test_check_options_are_passed_to_the_calculator(tmp_path):
 
 def test_schema_validates_every_bundled_vehicle():
     schema = json.loads(vdyn_fast("schema", check=True).stdout)
+    validator_class = jsonschema.validators.validator_for(schema)
+    validator_class.check_schema(schema)
+    validator = validator_class(schema)  # one validator for all (jsonschema.validate rebuilds it per call)
     for path in BUNDLED:
-        jsonschema.validate(tomllib.loads((ROOT / path).read_text()), schema)
+        validator.validate(tomllib.loads((ROOT / path).read_text()))
     with pytest.raises(jsonschema.ValidationError):
-        jsonschema.validate({"vdyn": 1, "name": "x", "mass": {"cg_heigth": 1}}, schema)
+        validator.validate({"vdyn": 1, "name": "x", "mass": {"cg_heigth": 1}})
     assert "description" in schema["$defs"]["Mass"]["properties"]["cg_height"]["anyOf"][0]
 
 
