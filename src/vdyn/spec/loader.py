@@ -6,7 +6,6 @@ Every failure becomes an :class:`InputError` whose lines follow the contract:
 
 from __future__ import annotations
 
-import difflib
 import json
 import math
 import re
@@ -286,6 +285,8 @@ def problems_from(exc: ValidationError) -> list[Problem]:
         if kind == "extra_forbidden":
             model = _model_at(loc)
             names = list(model.model_fields) if model else []
+            import difflib  # only for an unknown key's did-you-mean hint
+
             hint = difflib.get_close_matches(str(loc[-1]), names, n=1) if loc else []
             tip = f"did you mean '{hint[0]}'?" if hint else f"known keys: {', '.join(names)}"
             out.append(Problem(key, f"unknown key ({tip})"))
