@@ -33,12 +33,6 @@ def axle_tire(vehicle: Vehicle, axle: str, road_mu: float | None) -> Tire:
     return vehicle.axle(axle).tires.model(road_mu=road_mu, weight=known(vehicle.weight))
 
 
-def static_tire_stiffness(vehicle: Vehicle) -> tuple[float, float]:
-    """Per-tyre cornering stiffness (N/rad) of the front and rear tyres at their static loads."""
-    front, rear = known(vehicle.front.static_load), known(vehicle.rear.static_load)
-    return float(vehicle.front.tires.stiffness(front / 2)), float(vehicle.rear.tires.stiffness(rear / 2))
-
-
 def require_positive_stiffness(vehicle: Vehicle) -> None:
     """An input error (exit 2) where a tyre's cornering stiffness at its static load is not
     positive: a stiffness table that extrapolates to 0 there, or curves without an initial

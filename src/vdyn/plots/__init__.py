@@ -33,6 +33,18 @@ def summary_value(result: Result, name: str, units: str):
     return None
 
 
+def mark_speed(axes, speed: float | None, text: str, color, linestyle: str, speeds) -> None:
+    """A vertical line at ``speed`` on each of ``axes`` (within the plotted ``speeds``), labelled
+    ``text SPEED`` at the foot of the last one; nothing where the speed is None."""
+    if speed is None or speed > max(speeds):
+        return
+    for ax in axes:
+        ax.axvline(speed, color=color, linestyle=linestyle, linewidth=1)
+    axes[-1].annotate(
+        f"{text} {speed:.0f}", (speed, 0), xytext=(3, 3), textcoords="offset points", color=color, fontsize=8
+    )
+
+
 def axis_label(result: Result, name: str, units: str) -> str:
     from vdyn.render import _label
 

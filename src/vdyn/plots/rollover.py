@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from vdyn.plots import axis_label, column, summary_value
+from vdyn.plots import axis_label, column, mark_speed, summary_value
 
 
 def _nan(values):
@@ -21,17 +21,7 @@ def figure(plt, results, units):
             linestyle="--",
             label=f"{r.vehicle}: inner side",
         )
-        speed = summary_value(r, "rollover_speed", units)
-        if speed is not None and speed <= max(v):
-            ax.axvline(speed, color=line.get_color(), linestyle=":", linewidth=1)
-            ax.annotate(
-                f"rollover {speed:.0f}",
-                (speed, 0),
-                xytext=(3, 3),
-                textcoords="offset points",
-                color=line.get_color(),
-                fontsize=8,
-            )
+        mark_speed([ax], summary_value(r, "rollover_speed", units), "rollover", line.get_color(), ":", v)
     r0 = results[0]
     ax.set_title(
         f"Side loads on R = {summary_value(r0, 'radius', units):.4g} {'in' if units == 'us' else 'm'}, "

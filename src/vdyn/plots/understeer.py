@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from vdyn.plots import axis_label, column, summary_value
+from vdyn.plots import axis_label, column, mark_speed, summary_value
 
 
 def figure(plt, results, units):
@@ -14,18 +14,7 @@ def figure(plt, results, units):
         gain = [g if g is not None else float("nan") for g in column(r, "yaw_velocity_gain", units)]
         bottom.plot(v, gain, color=line.get_color(), label=r.vehicle)
         for name, text in (("characteristic_speed", "char."), ("critical_speed", "crit.")):
-            speed = summary_value(r, name, units)
-            if speed is not None and speed <= max(v):
-                for ax in (top, bottom):
-                    ax.axvline(speed, color=line.get_color(), linestyle="--", linewidth=1)
-                bottom.annotate(
-                    f"{text} {speed:.0f}",
-                    (speed, 0),
-                    xytext=(3, 3),
-                    textcoords="offset points",
-                    color=line.get_color(),
-                    fontsize=8,
-                )
+            mark_speed([top, bottom], summary_value(r, name, units), text, line.get_color(), "--", v)
     top.set_ylabel(axis_label(results[0], "steer_angle", units))
     top.set_title(
         f"Steady-state cornering, R = {summary_value(results[0], 'radius', units):.4g} "
