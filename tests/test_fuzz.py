@@ -379,7 +379,7 @@ SHARED = st.one_of(
         st.builds(
             lambda k, r: f"{k}={r}",
             st.sampled_from(["road.mu", "mass.cg_height", "bogus", "tires.mu"]),
-            st.sampled_from(["0.3:0.9:0.1", "0.3:0.9:0.00001", "1:0:1", "0.1,0.2", "x", "0.4:0.6:0.1 m"]),
+            st.sampled_from(["0.3:0.9:0.1", "0.3:0.9:0.000001", "1:0:1", "0.1,0.2", "x", "0.4:0.6:0.1 m"]),
         ),
     ),
     st.tuples(st.just("--wide"), st.just("")),
