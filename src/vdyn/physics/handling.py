@@ -8,6 +8,7 @@ bracketing steps (Illinois, golden section) — no per-point scipy calls.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -21,27 +22,33 @@ ALPHA_MAX = np.radians(30.0)  # the small-angle theory ends well before this
 ALPHA_GRID = np.linspace(0.0, ALPHA_MAX, 601)  # 0.05 deg steps: brackets only, Illinois refines
 
 
+#: Every COARSE-th point of a slip-angle grid brackets first (0.5 deg on ALPHA_GRID); only the
+#: cell found is then searched on the full grid — the same cell as a full scan finds wherever the
+#: curve does not rise above the level and fall back again within one coarse cell.
+COARSE = 10
+
+
+def coarse_indices(size: int, step: int = COARSE) -> np.ndarray:
+    """Indices of every ``step``-th point of a grid of ``size`` points, and its last point."""
+    return np.unique(np.r_[np.arange(0, size, step), size - 1])
+
+
 def rising_branch_slip(psi: PsiFunction, levels, *, grid=ALPHA_GRID, iterations: int = 64, tol: float = 1e-13):
     """Slip angle where psi(alpha, y) first reaches y, searching up from alpha = 0.
 
-    The first crossing on the grid brackets the root; the Illinois method (modified regula
-    falsi, superlinear) then refines every level at once, each level until its ψ is within
-    ``tol`` of y — a few steps where bisection needed 32. The bracket is kept, and a step
-    that has not halved it over two steps is followed by a bisection, so that a curve with
-    a kink or a jump inside the bracket (saturation, a wheel locking) still converges at
-    least as bisection does, to the crossing. Returns NaN for levels the curve never
-    reaches (beyond the axle's limit).
+    The first crossing on the grid brackets the root — found on every :data:`COARSE`-th
+    point, then within that coarse cell on the full grid (levels the coarse points never
+    reach are scanned on the full grid, so that a narrow peak above the level is still
+    found); the Illinois method (modified regula falsi, superlinear) then refines every
+    level at once, each level until its ψ is within ``tol`` of y — a few steps where
+    bisection needed 32. The bracket is kept, and a step that has not halved it over two
+    steps is followed by a bisection, so that a curve with a kink or a jump inside the
+    bracket (saturation, a wheel locking) still converges at least as bisection does, to
+    the crossing. Returns NaN for levels the curve never reaches (beyond the axle's limit).
     """
     y = np.atleast_1d(np.asarray(levels, dtype=float))
-    values = psi(grid[None, :], y[:, None])
-    reached = values >= y[:, None]
-    reached[:, 0] |= y <= 0
-    ok = reached.any(axis=1)
-    j = np.argmax(reached, axis=1)
-    rows = np.arange(y.size)
+    j, f_lo, f_hi, ok = _first_reached(psi, y, grid)
     lo, hi = grid[np.maximum(j - 1, 0)], grid[j]
-    f_lo = values[rows, np.maximum(j - 1, 0)] - y
-    f_hi = values[rows, j] - y
     side = np.zeros(y.size)
     running = ok & (j > 0)
     done = np.zeros(y.size, dtype=bool)
@@ -75,32 +82,217 @@ def rising_branch_slip(psi: PsiFunction, levels, *, grid=ALPHA_GRID, iterations:
     return np.where(ok, alpha, np.nan)
 
 
-def peak_psi(psi: PsiFunction, levels, *, grid=ALPHA_GRID, iterations: int = 40, tol: float = 1e-8):
-    """The highest psi each curve reaches, per level: the grid maximum, refined by a
-    vectorised golden-section search between its neighbours (never above the true peak),
-    at most ``iterations`` steps, until every bracket is narrower than ``tol`` (rad: the
-    peak's value is then exact to about psi''·tol², far below 1e-12)."""
+def _first_reached(psi: PsiFunction, y: np.ndarray, grid: np.ndarray):
+    """(j, ψ(grid[j−1]) − y, ψ(grid[j]) − y, reached): per level, the first grid index where
+    ψ ≥ y (0 for levels ≤ 0), by the coarse points, then the coarse cell on the full grid."""
+    n = grid.size
+    idx = coarse_indices(n)
+    values = psi(grid[idx][None, :], y[:, None])
+    reached = values >= y[:, None]
+    reached[:, 0] |= y <= 0
+    ok = np.asarray(reached.any(axis=1))
+    jc = np.argmax(reached, axis=1)
+    # the cell before each level's first coarse point reached (levels never reached: any cell)
+    first = idx[np.maximum(jc - 1, 0)]
+    window = np.minimum(first[:, None] + np.arange(COARSE + 1), n - 1)
+    values = psi(grid[window], y[:, None])  # the same levels: the same wheel curves
+    reached = values >= y[:, None]
+    reached[:, 0] |= y <= 0
+    rows = np.arange(y.size)
+    k = np.argmax(reached, axis=1)
+    j = np.where(jc == 0, 0, window[rows, k])
+    f_hi = values[rows, k] - y
+    f_lo = values[rows, np.maximum(k - 1, 0)] - y
+    if not ok.all():  # a peak above the level may lie between two coarse points: the full grid
+        miss = np.nonzero(~ok)[0]
+        full = psi(grid[None, :], y[miss, None])
+        hit = full >= y[miss, None]
+        jm = np.argmax(hit, axis=1)
+        sub = np.arange(miss.size)
+        ok[miss] = hit.any(axis=1)
+        j[miss] = jm
+        f_hi[miss] = full[sub, jm] - y[miss]
+        f_lo[miss] = full[sub, np.maximum(jm - 1, 0)] - y[miss]
+    return j, f_lo, f_hi, ok
+
+
+def peak_psi(psi: PsiFunction, levels, *, grid=ALPHA_GRID, points: int = 16, iterations: int = 12, tol: float = 1e-8):
+    """The highest psi each curve reaches, per level: the grid maximum (found on every
+    :data:`COARSE`-th point, then on the full grid next to the coarse maximum), refined
+    between its neighbours by a vectorised zoom — ``points`` equally spaced points across the
+    bracket per step, the bracket then the two cells beside the best of them (8.5 times
+    narrower for 16 points) — at most ``iterations`` steps, until every bracket is narrower
+    than ``tol`` (rad: the peak's value is then exact to about psi''·tol², far below 1e-12).
+    Never above the true peak: the answer is the largest value evaluated."""
     y = np.atleast_1d(np.asarray(levels, dtype=float))
-    values = psi(grid[None, :], y[:, None])
-    i = np.argmax(values, axis=1)
+    n = grid.size
+    rows = np.arange(y.size)
+    idx = coarse_indices(n)
+    values = psi(grid[idx][None, :], y[:, None])
+    first = idx[np.maximum(np.argmax(values, axis=1) - 1, 0)]
+    window = np.minimum(first[:, None] + np.arange(2 * COARSE + 1), n - 1)
+    values = psi(grid[window], y[:, None])
+    k = np.argmax(values, axis=1)
+    best = values[rows, k]
+    i = window[rows, k]
     a = grid[np.maximum(i - 1, 0)]
-    b = grid[np.minimum(i + 1, grid.size - 1)]
-    ratio = (np.sqrt(5.0) - 1.0) / 2.0
-    c, d = b - ratio * (b - a), a + ratio * (b - a)
-    fc, fd = psi(c, y), psi(d, y)
+    b = grid[np.minimum(i + 1, n - 1)]
+    fractions = np.linspace(0.0, 1.0, points + 2)
     for _ in range(iterations):
-        left = fc > fd
-        b = np.where(left, d, b)
-        a = np.where(left, a, c)
-        d_new = np.where(left, c, a + ratio * (b - a))
-        c_new = np.where(left, b - ratio * (b - a), d)
-        f_new = psi(np.where(left, c_new, d_new), y)  # the one new point of each level
-        fc_new = np.where(left, f_new, fd)
-        fd = np.where(left, fc, f_new)
-        fc, c, d = fc_new, c_new, d_new
         if np.all(b - a <= tol):
             break
-    return np.maximum(values[np.arange(y.size), i], np.maximum(fc, fd))
+        cell = (b - a) / (points + 1)
+        x = a[:, None] + (b - a)[:, None] * fractions
+        values = psi(x, y[:, None])
+        k = np.argmax(values, axis=1)
+        best = np.maximum(best, values[rows, k])
+        a, b = a + cell * np.maximum(k - 1, 0), a + cell * np.minimum(k + 1, points + 1)
+    return best
+
+
+def fixed_point_level(
+    psi_of_level: Callable[[np.ndarray], np.ndarray],
+    start,
+    *,
+    passes: int = 30,
+    settle: float = 1e-7,
+    tol: float = 1e-15,
+):
+    """y = ψ(y) at every point (ψ evaluated for all points at once): the level at which a
+    point of a ψ–α curve carries its own load transfer.
+
+    Plain passes y_{n+1} = ψ(y_n) from ``start`` (which fixed point they reach is theirs
+    to choose: ψ may jump where a wheel locks), at most ``passes`` of them, stopping once
+    every point has moved less than ``tol``. Once every point moves less than ``settle`` —
+    well inside the basin of its fixed point — secant steps on F(y) = ψ(y) − y through
+    the last two levels, y_{n+1} = y_n − F_n·(y_n − y_{n−1})/(F_n − F_{n−1}), replace the
+    plain passes (superlinear where these converge at the rate dψ/dy only), each point
+    keeping the plain pass where the secant slope is not that of a contraction (F′ outside
+    (−100, −0.01)). Returns ψ at the last level of each point.
+    """
+    y = np.asarray(start, dtype=float)
+    out = np.asarray(psi_of_level(y), dtype=float)
+    previous = None  # (level, F) of the pass before
+    for _ in range(passes - 1):
+        f = out - y
+        moved = np.abs(np.nan_to_num(f))
+        if np.all(moved <= tol):
+            break
+        step = out
+        if previous is not None and np.all(moved <= settle):
+            y0, f0 = previous
+            with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+                slope = (f - f0) / (y - y0)
+                secant = y - f / slope
+            use = np.isfinite(secant) & (slope > -100.0) & (slope < -0.01) & (moved > tol)
+            step = np.where(use, secant, out)
+        previous = (y, f)
+        y = step
+        out = np.asarray(psi_of_level(y), dtype=float)
+    return out
+
+
+def last_passing_level(
+    margin: Callable[[np.ndarray], np.ndarray],
+    lo: float,
+    hi: float,
+    *,
+    steps: int = 200,
+    chunk: int = 0,
+    rounds: int = 5,
+    refine: int = 48,
+    iterations: int = 200,
+) -> float | None:
+    """The last level in [lo, hi] before the vectorised ``margin`` turns negative (or NaN),
+    or None where it never does: the answer of :func:`vdyn.physics.solve.first_failure`
+    with the predicate ``margin >= 0``, found with far fewer evaluations of the margin.
+
+    The grid of ``steps + 1`` levels is scanned ``chunk`` levels per call (all at once for
+    0) up to its first failing level. That cell is then narrowed as ``first_failure`` does
+    — ``rounds`` times to the first failing one of ``refine`` levels across it — but
+    without evaluating those levels: the Illinois method on the margin (continuous where it
+    is finite; one level per call, a bisection after a step that has not halved the
+    bracket over two steps) narrows a bracket [p, q] of the crossing, margin(p) ≥ 0 >
+    margin(q), until no level of the round lies inside it (a level that is alone inside is
+    evaluated instead); the levels up to p pass and those from q on fail, as they do for a
+    margin that crosses zero once in the cell. Where the failing end's margin is not finite
+    (no value to interpolate) the round's levels are evaluated, in one call, as
+    ``first_failure`` does. Returns the last passing level of the last round.
+    """
+    grid = np.linspace(lo, hi, steps + 1)
+    size = chunk or grid.size
+    a: float | None = None
+    fa = 0.0
+    for start in range(0, grid.size, size):
+        part = grid[start : start + size]
+        m = np.asarray(margin(part), dtype=float)
+        bad = np.nonzero(~(m >= 0))[0]
+        if bad.size:
+            k = int(bad[0])
+            if k > 0:
+                a, fa = float(part[k - 1]), float(m[k - 1])
+            elif a is None:
+                return float(grid[0])
+            b, fb = float(part[k]), float(m[k])
+            break
+        a, fa = float(part[-1]), float(m[-1])
+    else:
+        return None
+    assert a is not None  # the first level failing returned above
+
+    def at(x: float) -> float:
+        return float(np.asarray(margin(np.array([x])), dtype=float)[0])
+
+    p, fp, q, fq = a, fa, b, fb  # the bracket of the crossing
+    side = 0
+    widths = [q - p, q - p]
+    halve = False
+    budget = iterations
+    for _ in range(rounds):
+        inner = np.linspace(a, b, refine + 2)[1:-1]
+        if not math.isfinite(fq):  # no value to interpolate: the round's levels, as first_failure
+            m = np.asarray(margin(inner), dtype=float)
+            bad = np.nonzero(~(m >= 0))[0]
+            k = int(bad[0]) if bad.size else refine
+            if k > 0:
+                a, p, fp = float(inner[k - 1]), float(inner[k - 1]), float(m[k - 1])
+            if k < refine:
+                b, q, fq = float(inner[k]), float(inner[k]), float(m[k])
+            side, halve, widths = 0, False, [q - p, q - p]
+            continue
+        while True:
+            lo_i = int(np.searchsorted(inner, p, side="right"))  # first inner level above p
+            hi_i = int(np.searchsorted(inner, q, side="left"))  # first inner level at or above q
+            if lo_i >= hi_i:  # no inner level inside (p, q)
+                break
+            if hi_i - lo_i == 1 or budget <= 0:
+                x = float(inner[lo_i])
+                side, halve = 0, False
+            else:
+                x = 0.5 * (p + q)
+                if not halve and math.isfinite(fq) and fp != fq:
+                    falsi = p + fp * (q - p) / (fp - fq)
+                    if p < falsi < q:
+                        x = falsi
+            budget -= 1
+            fx = at(x)
+            if fx >= 0:
+                p, fp = x, fx
+                if side == 1:
+                    fq *= 0.5  # Illinois: the failing end was kept twice
+                side = 1
+            else:
+                q, fq = x, fx
+                if side == -1:
+                    fp *= 0.5
+                side = -1
+            width = q - p
+            halve = width > 0.5 * widths[0]
+            widths = [widths[1], width]
+        k = int(np.searchsorted(inner, q, side="left"))  # the first failing inner level
+        a = float(inner[k - 1]) if k > 0 else a
+        b = float(inner[k]) if k < refine else b
+    return float(a)
 
 
 def path_radius(speed, level_g, g=G0):

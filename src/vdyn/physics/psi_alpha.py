@@ -19,7 +19,6 @@ import numpy as np
 from vdyn import G0
 from vdyn.physics import handling as phys
 from vdyn.physics.loads import longitudinal_transfer
-from vdyn.physics.solve import first_failure
 from vdyn.physics.tires import Tire
 from vdyn.physics.tires.combined import CombinedCurve
 
@@ -27,6 +26,7 @@ from vdyn.physics.tires.combined import CombinedCurve
 BOTH_AXLES_TOLERANCE = 1e-3
 DRIVE_PASSES = 4  # fixed-point passes of the steady drive force (it changes the slips it depends on)
 DRIVE_LEVELS = 64  # the level grid the drive force is solved on (interpolated between)
+LIMIT_CHUNK = 26  # levels of the saturation scan per call (0.5 g): the scan stops at the first failure
 
 
 @dataclass
@@ -153,12 +153,11 @@ class PsiAxle:
 
     def curve(self, grid, passes: int = 30):
         """ψ on a slip-angle grid as LR 314 draws it: each point at the load transfer of its
-        own ψ (fixed-point passes), the abscissa shifted by the steer effects (§3.4.6); NaN
+        own ψ (y = ψ(α, y), by :func:`vdyn.physics.handling.fixed_point_level` from y = 0, at
+        most ``passes`` evaluations), the abscissa shifted by the steer effects (§3.4.6); NaN
         where the shifted grid does not reach."""
         grid = np.asarray(grid, dtype=float)
-        y = np.zeros_like(grid)
-        for _ in range(passes):
-            y = self.psi(grid, y)
+        y = phys.fixed_point_level(lambda y: self.psi(grid, y), np.zeros_like(grid), passes=passes)
         shifted = np.maximum.accumulate(grid + self.shift(y))
         return np.interp(grid, shifted, y, left=np.nan, right=np.nan)
 
@@ -168,7 +167,7 @@ class PsiAxle:
 
     def limit(self) -> float:
         """The level at which the axle's peak ψ falls below the level (its saturation)."""
-        y = first_failure(lambda y: self.peak(y) >= y, 0.0, 3.0, steps=150)
+        y = phys.last_passing_level(lambda y: self.peak(y) - y, 0.0, 3.0, steps=150, chunk=LIMIT_CHUNK)
         return 3.0 if y is None else y
 
 
@@ -262,19 +261,24 @@ class PsiAlphaCar:
         """(dα/dψ)_F, (dα/dψ)_R along the solution at levels y (rad per unit ψ)."""
         return self.front.slip_per_psi(y), self.rear.slip_per_psi(y)
 
-    def stable(self, y):
-        """Both stability conditions of appendix 6.2 (eqs 16–17) at levels y."""
+    def stability_margin(self, y):
+        """min(S1, S2) of the stability conditions of appendix 6.2 (eqs 16–17) at levels y:
+        positive where the steady state is stable, NaN where a condition cannot be evaluated."""
         dfront, drear = self.derivatives(y)
         s1, s2 = phys.stability_margins(
             self.a, self.b, self.radius_of_gyration, self.wheelbase, self.speed_squared(y), dfront, drear
         )
-        return (s1 > 0) & (s2 > 0)
+        return np.minimum(s1, s2)
+
+    def stable(self, y):
+        """Both stability conditions of appendix 6.2 (eqs 16–17) at levels y."""
+        return self.stability_margin(y) > 0
 
     def limit(self) -> tuple[float, float, str, str]:
         """(limit level, saturation level, limit axle, behaviour): the level where an axle
         saturates, or where stability is lost before that (then the rear: spin)."""
         y_sat, axle = self.saturation_limit()
-        y_stab = first_failure(self.stable, 1e-6, y_sat * (1 - 1e-9), steps=40)
+        y_stab = phys.last_passing_level(self.stability_margin, 1e-6, y_sat * (1 - 1e-9), steps=40)
         if y_stab is not None and y_stab < y_sat * (1 - 1e-6):  # lost before saturation, not at it
             return y_stab, y_sat, "rear", "spin"
         return y_sat, y_sat, axle, BEHAVIOUR[axle]
