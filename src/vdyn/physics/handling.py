@@ -213,10 +213,11 @@ def last_passing_level(
     without evaluating those levels: the Illinois method on the margin (continuous where it
     is finite; one level per call, a bisection after a step that has not halved the
     bracket over two steps) narrows a bracket [p, q] of the crossing, margin(p) ≥ 0 >
-    margin(q), until no level of the round lies inside it (a level that is alone inside is
-    evaluated instead); the levels up to p pass and those from q on fail, as they do for a
-    margin that crosses zero once in the cell. Where the failing end's margin is not finite
-    (no value to interpolate) the round's levels are evaluated, in one call, as
+    margin(q), until the crossing is known to a thousandth of the last round's spacing;
+    then the one level of the last round just above p is evaluated: where it fails, the
+    levels up to p pass and those from it on fail — every round's cell is then known, as
+    it is for a margin that crosses zero once in the cell. Where the failing end's margin
+    is not finite (no value to interpolate) a round's levels are evaluated, in one call, as
     ``first_failure`` does. Returns the last passing level of the last round.
     """
     grid = np.linspace(lo, hi, steps + 1)
@@ -243,56 +244,67 @@ def last_passing_level(
     def at(x: float) -> float:
         return float(np.asarray(margin(np.array([x])), dtype=float)[0])
 
-    p, fp, q, fq = a, fa, b, fb  # the bracket of the crossing
-    side = 0
-    widths = [q - p, q - p]
-    halve = False
-    budget = iterations
-    for _ in range(rounds):
+    def rounds_from(a: float, b: float, p: float, n: int) -> tuple[float, float]:
+        """The cell of ``n`` more rounds where the levels up to p pass and those above fail."""
+        for _ in range(n):
+            inner = np.linspace(a, b, refine + 2)[1:-1]
+            k = int(np.searchsorted(inner, p, side="right"))  # the first inner level above p
+            a = float(inner[k - 1]) if k > 0 else a
+            b = float(inner[k]) if k < refine else b
+        return a, b
+
+    left = rounds
+    while left and not math.isfinite(fb):  # no value to interpolate: the round's levels, as first_failure
         inner = np.linspace(a, b, refine + 2)[1:-1]
-        if not math.isfinite(fq):  # no value to interpolate: the round's levels, as first_failure
-            m = np.asarray(margin(inner), dtype=float)
-            bad = np.nonzero(~(m >= 0))[0]
-            k = int(bad[0]) if bad.size else refine
-            if k > 0:
-                a, p, fp = float(inner[k - 1]), float(inner[k - 1]), float(m[k - 1])
-            if k < refine:
-                b, q, fq = float(inner[k]), float(inner[k]), float(m[k])
-            side, halve, widths = 0, False, [q - p, q - p]
+        m = np.asarray(margin(inner), dtype=float)
+        bad = np.nonzero(~(m >= 0))[0]
+        k = int(bad[0]) if bad.size else refine
+        if k > 0:
+            a, fa = float(inner[k - 1]), float(m[k - 1])
+        if k < refine:
+            b, fb = float(inner[k]), float(m[k])
+        left -= 1
+    if not left:
+        return float(a)
+    resolution = (b - a) / (refine + 1) ** left  # the spacing of the last round's levels
+    p, fp, q, fq = a, fa, b, fb  # the bracket of the crossing: margin(p) >= 0 > margin(q)
+    side = 0
+    widths = [math.inf, q - p]  # the bracket two steps ago and one step ago
+    halve = False
+    for _ in range(iterations):
+        # Illinois steps until the crossing is known to a small part of the last round's spacing
+        sharp = fp == 0 or q - p <= resolution
+        if not sharp and math.isfinite(fq) and fp != fq:
+            sharp = fp * (q - p) / (fp - fq) < 1e-3 * resolution
+        if sharp:
+            last, above = rounds_from(a, b, p, left)
+            if above >= q:
+                return last
+            fx = at(above)  # the level just above p of the last round decides every round
+            if not fx >= 0:
+                return last
+            p, fp, side, halve = above, fx, 0, False
             continue
-        while True:
-            lo_i = int(np.searchsorted(inner, p, side="right"))  # first inner level above p
-            hi_i = int(np.searchsorted(inner, q, side="left"))  # first inner level at or above q
-            if lo_i >= hi_i:  # no inner level inside (p, q)
-                break
-            if hi_i - lo_i == 1 or budget <= 0:
-                x = float(inner[lo_i])
-                side, halve = 0, False
-            else:
-                x = 0.5 * (p + q)
-                if not halve and math.isfinite(fq) and fp != fq:
-                    falsi = p + fp * (q - p) / (fp - fq)
-                    if p < falsi < q:
-                        x = falsi
-            budget -= 1
-            fx = at(x)
-            if fx >= 0:
-                p, fp = x, fx
-                if side == 1:
-                    fq *= 0.5  # Illinois: the failing end was kept twice
-                side = 1
-            else:
-                q, fq = x, fx
-                if side == -1:
-                    fp *= 0.5
-                side = -1
-            width = q - p
-            halve = width > 0.5 * widths[0]
-            widths = [widths[1], width]
-        k = int(np.searchsorted(inner, q, side="left"))  # the first failing inner level
-        a = float(inner[k - 1]) if k > 0 else a
-        b = float(inner[k]) if k < refine else b
-    return float(a)
+        x = 0.5 * (p + q)
+        if not halve and math.isfinite(fq) and fp != fq:
+            falsi = p + fp * (q - p) / (fp - fq)
+            if p < falsi < q:
+                x = falsi
+        fx = at(x)
+        if fx >= 0:
+            p, fp = x, fx
+            if side == 1:
+                fq *= 0.5  # Illinois: the failing end was kept twice
+            side = 1
+        else:
+            q, fq = x, fx
+            if side == -1:
+                fp *= 0.5
+            side = -1
+        width = q - p
+        halve = width > 0.5 * widths[0]
+        widths = [widths[1], width]
+    return rounds_from(a, b, p, left)[0]  # out of steps: the levels up to p are known to pass
 
 
 def path_radius(speed, level_g, g=G0):
