@@ -256,3 +256,105 @@ def test_rising_branch_slip_finds_the_first_crossing_on_smooth_and_kinked_curves
         ref = bisected(psi, levels[reach])
         assert got[reach] == pytest.approx(ref, abs=1e-11), psi.__name__
         assert np.all(np.abs(psi(got[reach], levels[reach]) - levels[reach]) <= 1e-12), psi.__name__
+
+
+def test_the_rising_branch_finds_a_narrow_peak_between_two_coarse_points():
+    from vdyn.physics.handling import ALPHA_GRID, COARSE, rising_branch_slip
+
+    # a curve that rises above the level only within 0.15 deg, between two coarse points
+    centre = ALPHA_GRID[5 * COARSE + 4]
+
+    def psi(alpha, y):
+        return 0.5 - 1e4 * (alpha - centre) ** 2 + 0.0 * y
+
+    level = 0.5 - 1e4 * np.radians(0.07) ** 2
+    got = rising_branch_slip(psi, np.array([level]))[0]
+    assert got == pytest.approx(centre - np.radians(0.07), abs=1e-12)
+
+
+def test_peak_psi_matches_a_dense_scan_on_smooth_and_kinked_curves():
+    from vdyn.physics.handling import peak_psi
+
+    def smooth(alpha, y):
+        return (0.9 - 0.1 * y) * np.sin(1.4 * np.arctan(9.0 * alpha * (1 - 0.2 * y)))
+
+    def locking(alpha, y):  # rises to a lock angle that moves with the level, then slides lower
+        lock = np.radians(6.0) + 0.03 * y
+        return np.where(alpha <= lock, 8.0 * alpha, 0.5 * np.sin(alpha)) + 0.0 * y
+
+    levels = np.array([0.0, 0.2, 0.5, 0.8])
+    dense = np.linspace(0.0, np.radians(30.0), 300_001)
+    for psi in (smooth, locking):
+        got = peak_psi(psi, levels)
+        ref = psi(dense[None, :], levels[:, None]).max(axis=1)  # never above the true peak either
+        assert np.all(got >= ref - 1e-9), psi.__name__
+    # the smooth peak in closed form: sin(...) = 1
+    assert peak_psi(smooth, levels) == pytest.approx(0.9 - 0.1 * levels, abs=1e-12)
+    lock = np.radians(6.0) + 0.03 * levels
+    assert peak_psi(locking, levels) == pytest.approx(8.0 * lock, abs=1e-7)
+    assert np.all(peak_psi(locking, levels) <= 8.0 * lock)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    st.floats(0.01, 2.99),
+    st.floats(0.2, 5.0),
+    st.sampled_from(["linear", "curved", "nan beyond", "flat"]),
+    st.sampled_from([0, 7, 26]),
+)
+def test_last_passing_level_is_first_failures_answer(edge, slope, shape, chunk):
+    from vdyn.physics.handling import last_passing_level
+    from vdyn.physics.solve import first_failure
+
+    def margin(y):
+        y = np.asarray(y, dtype=float)
+        if shape == "linear":
+            return slope * (edge - y)
+        if shape == "curved":
+            return np.tanh(slope * (edge - y)) + 0.3 * (edge - y) ** 3
+        if shape == "flat":  # passing at a margin of exactly 0 up to the edge
+            return np.where(y <= edge, 0.0, edge - y)
+        return np.where(y <= edge, slope * (edge - y) + 0.01, np.nan)  # fails by NaN only
+
+    calls = []
+
+    def counted(y):
+        calls.append(np.size(y))
+        return margin(y)
+
+    got = last_passing_level(counted, 0.0, 3.0, steps=150, chunk=chunk)
+    assert got == first_failure(lambda y: margin(y) >= 0, 0.0, 3.0, steps=150)
+    singles = sum(1 for c in calls if c == 1)
+    assert singles <= 16  # the refinement: a few single levels where first_failure evaluated 240
+
+
+def test_last_passing_level_without_a_failure_and_at_the_first_level():
+    from vdyn.physics.handling import last_passing_level
+
+    assert last_passing_level(lambda y: 1.0 + 0 * y, 0.0, 1.0, steps=20, chunk=6) is None
+    assert last_passing_level(lambda y: -1.0 + 0 * y, 0.0, 1.0, steps=20, chunk=6) == 0.0
+
+
+def test_fixed_point_level_solves_y_equals_psi_of_y():
+    from vdyn.physics.handling import fixed_point_level
+
+    c = np.array([0.1, 0.4, 0.7, 0.9])
+
+    def psi(y):  # contraction with rate 0.5 at the fixed point; fixed point in closed form
+        return c * (1.0 - 0.5 * y)
+
+    got = fixed_point_level(psi, np.zeros(4))
+    assert got == pytest.approx(c / (1 + 0.5 * c), abs=1e-15)
+    calls = []
+
+    def counted(y):
+        calls.append(1)
+        return psi(y)
+
+    fixed_point_level(counted, np.zeros(4))
+    assert len(calls) < 30  # fewer than plain passes at rate 0.5 need for 1e-15
+
+    def jump(y):  # a jump at 0.45: the plain passes from 0 settle below it, and so must the answer
+        return np.where(y < 0.45, 0.3 + 0.2 * y, 0.9)
+
+    assert fixed_point_level(jump, np.zeros(1)) == pytest.approx(0.375, abs=1e-15)
