@@ -270,12 +270,13 @@ def last_passing_level(
     p, fp, q, fq = a, fa, b, fb  # the bracket of the crossing: margin(p) >= 0 > margin(q)
     side = 0
     widths = [math.inf, q - p]  # the bracket two steps ago and one step ago
-    halve = False
+    halve = probed = False
     for _ in range(iterations):
         # Illinois steps until the crossing is known to a small part of the last round's spacing
-        sharp = fp == 0 or q - p <= resolution
-        if not sharp and math.isfinite(fq) and fp != fq:
-            sharp = fp * (q - p) / (fp - fq) < 1e-3 * resolution
+        if q - p <= resolution or fp == 0:
+            sharp = q - p <= resolution or not probed  # a margin of 0 passing on after a probe: bisect
+        else:
+            sharp = math.isfinite(fq) and fp * (q - p) / (fp - fq) < 1e-3 * resolution
         if sharp:
             last, above = rounds_from(a, b, p, left)
             if above >= q:
@@ -283,8 +284,9 @@ def last_passing_level(
             fx = at(above)  # the level just above p of the last round decides every round
             if not fx >= 0:
                 return last
-            p, fp, side, halve = above, fx, 0, False
+            p, fp, side, halve, probed = above, fx, 0, False, True
             continue
+        probed = False
         x = 0.5 * (p + q)
         if not halve and math.isfinite(fq) and fp != fq:
             falsi = p + fp * (q - p) / (fp - fq)
