@@ -202,6 +202,7 @@ def last_passing_level(
     rounds: int = 5,
     refine: int = 48,
     iterations: int = 200,
+    enough: float | None = None,
 ) -> float | None:
     """The last level in [lo, hi] before the vectorised ``margin`` turns negative (or NaN),
     or None where it never does: the answer of :func:`vdyn.physics.solve.first_failure`
@@ -219,6 +220,10 @@ def last_passing_level(
     it is for a margin that crosses zero once in the cell. Where the failing end's margin
     is not finite (no value to interpolate) a round's levels are evaluated, in one call, as
     ``first_failure`` does. Returns the last passing level of the last round.
+
+    A caller that needs the answer only below ``enough`` gets, once the margin is known to
+    pass at the level of the last round just above ``enough`` (one evaluation), that level
+    instead: a passing level at or above ``enough`` and at or below the answer.
     """
     grid = np.linspace(lo, hi, steps + 1)
     size = chunk or grid.size
@@ -254,20 +259,29 @@ def last_passing_level(
         return a, b
 
     left = rounds
-    while left and not math.isfinite(fb):  # no value to interpolate: the round's levels, as first_failure
+    p, fp, q, fq = a, fa, b, fb  # the bracket of the crossing: margin(p) >= 0 > margin(q)
+    if enough is not None and a <= enough < b:
+        floor = rounds_from(a, b, enough, rounds)[1]
+        if floor < b:
+            m_floor = at(floor)
+            if m_floor >= 0:
+                return floor
+            q, fq = floor, m_floor  # the crossing is below it
+    while left and not math.isfinite(fq):  # no value to interpolate: the round's levels, as first_failure
         inner = np.linspace(a, b, refine + 2)[1:-1]
         m = np.asarray(margin(inner), dtype=float)
         bad = np.nonzero(~(m >= 0))[0]
         k = int(bad[0]) if bad.size else refine
         if k > 0:
-            a, fa = float(inner[k - 1]), float(m[k - 1])
+            a, p, fp = float(inner[k - 1]), float(inner[k - 1]), float(m[k - 1])
         if k < refine:
-            b, fb = float(inner[k]), float(m[k])
+            b = float(inner[k])
+            if b <= q:
+                q, fq = b, float(m[k])
         left -= 1
     if not left:
         return float(a)
     resolution = (b - a) / (refine + 1) ** left  # the spacing of the last round's levels
-    p, fp, q, fq = a, fa, b, fb  # the bracket of the crossing: margin(p) >= 0 > margin(q)
     side = 0
     widths = [math.inf, q - p]  # the bracket two steps ago and one step ago
     halve = probed = False

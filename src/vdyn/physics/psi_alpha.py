@@ -278,8 +278,9 @@ class PsiAlphaCar:
         """(limit level, saturation level, limit axle, behaviour): the level where an axle
         saturates, or where stability is lost before that (then the rear: spin)."""
         y_sat, axle = self.saturation_limit()
-        y_stab = phys.last_passing_level(self.stability_margin, 1e-6, y_sat * (1 - 1e-9), steps=40)
-        if y_stab is not None and y_stab < y_sat * (1 - 1e-6):  # lost before saturation, not at it
+        near = y_sat * (1 - 1e-6)  # a loss of stability above it is the saturation itself
+        y_stab = phys.last_passing_level(self.stability_margin, 1e-6, y_sat * (1 - 1e-9), steps=40, enough=near)
+        if y_stab is not None and y_stab < near:  # lost before saturation, not at it
             return y_stab, y_sat, "rear", "spin"
         return y_sat, y_sat, axle, BEHAVIOUR[axle]
 
