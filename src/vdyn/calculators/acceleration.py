@@ -191,7 +191,8 @@ def acceleration(
         n = car.overall_ratio(k)
         # the maximum of a piecewise-linear torque (or power) table lies at a table point or an end
         ends = np.array([e.idle_speed, e.redline])
-        w = np.unique(np.clip(np.concatenate((curve_speeds, ends)), e.idle_speed, e.redline))
+        w = np.sort(np.clip(np.concatenate((curve_speeds, ends)), e.idle_speed, e.redline))
+        w = w[np.concatenate(([True], w[1:] != w[:-1]))]  # distinct (np.unique would import numpy.ma: ~12 ms)
         forces = car.engine_force(k, phys.road_speed(w, n, radius))
         i = int(np.nanargmax(forces))
         grade = None

@@ -30,7 +30,8 @@ COARSE = 10
 
 def coarse_indices(size: int, step: int = COARSE) -> np.ndarray:
     """Indices of every ``step``-th point of a grid of ``size`` points, and its last point."""
-    return np.unique(np.r_[np.arange(0, size, step), size - 1])
+    idx = np.arange(0, size, step)
+    return idx if idx[-1] == size - 1 else np.append(idx, size - 1)  # (np.unique would import numpy.ma)
 
 
 def rising_branch_slip(psi: PsiFunction, levels, *, grid=ALPHA_GRID, iterations: int = 64, tol: float = 1e-13):
