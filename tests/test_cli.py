@@ -170,11 +170,12 @@ def test_validate():
 )
 def test_heavy_modules_are_not_imported(command, spec, tmp_path):
     """A closed-form CSV run imports neither scipy, matplotlib nor rich (tables only), nor pint
-    once the spec's units are in the unit-factor cache (the first run fills it, with pint)."""
+    once the spec's units are in the unit-factor cache (the first run fills it, with pint),
+    nor numpy.ma (~20 ms, which ``np.unique`` pulls in)."""
     code = (
         f"import sys; from vdyn.cli import main; sys.argv = ['vdyn', {command!r}, {spec!r}, '-f', 'csv']\n"
         "try:\n    main()\nexcept SystemExit:\n    pass\n"
-        "heavy = sorted(m for m in ('scipy', 'matplotlib', 'rich', 'pint') if m in sys.modules)\n"
+        "heavy = sorted(m for m in ('scipy', 'matplotlib', 'rich', 'pint', 'numpy.ma') if m in sys.modules)\n"
         "print('HEAVY', heavy, file=sys.stderr)"
     )
     env = {**os.environ, "XDG_CACHE_HOME": str(tmp_path)}

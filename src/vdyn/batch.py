@@ -120,7 +120,9 @@ class BatchResult:
         code = np.zeros(n, dtype=np.int64)
         for i, m in enumerate(masks):
             code |= m.astype(np.int64) << i
-        sets = {c: [t for i, (_, t) in enumerate(self.note_masks) if c >> i & 1] for c in np.unique(code).tolist()}
+        sets = {
+            c: [t for i, (_, t) in enumerate(self.note_masks) if c >> i & 1] for c in dict.fromkeys(code.tolist())
+        }  # not np.unique: it imports numpy.ma
         return [sets[c] for c in code.tolist()]
 
 

@@ -115,6 +115,8 @@ def _check_sweeps(
 ) -> None:
     """Sweeps that would be mislabelled: a key swept twice, also --set, or road.mu with --mu
     (``keys``: the swept keys, when the sweeps are parsed already)."""
+    if not sweeps:
+        return
     from vdyn.spec.loader import parse_override
     from vdyn.sweep import parse_sweep
 
@@ -171,7 +173,6 @@ def run(
     """
     from vdyn.commands import CALCULATORS, check_work, compute, parse_options
     from vdyn.render import render
-    from vdyn.spec.loader import load_variants, prepare_sweep
     from vdyn.sweep import combinations, context_columns, grid_size, sweep_axes
 
     fmt = _choice(fmt, FORMATS, "--format")
@@ -188,7 +189,14 @@ def run(
     results, bad = [], False
     for source in specs:
         try:
-            prepared = prepare_sweep(source, overrides or [], axes) if axes else None
+            if not axes:  # one run: the vehicle validated before, or validated now
+                from vdyn.spec.cache import load_vehicle
+
+                results.append(compute(command, load_vehicle(source, overrides or []), kwargs))
+                continue
+            from vdyn.spec.loader import load_variants, prepare_sweep
+
+            prepared = prepare_sweep(source, overrides or [], axes)
             batch = _batch(command, prepared, kwargs, fmt, units) if as_arrays and prepared is not None else None
             if batch is not None:
                 results.append(batch)
@@ -706,9 +714,9 @@ def run_cli(argv: list[str] | None = None) -> int:
     130 interrupted. Used by :func:`main` and by the in-process tests.
     """
     args = list(sys.argv[1:] if argv is None else argv)
-    loader = sys.modules.get("vdyn.spec.loader")  # not imported for --help or --version
-    if loader is not None:
-        loader.reset_stdin()
+    source = sys.modules.get("vdyn.spec.source")  # not imported for --help or --version
+    if source is not None:
+        source.reset_stdin()
     saved = sys.stdout
     sys.stdout = _Stdout(saved)
     try:

@@ -9,7 +9,6 @@ from __future__ import annotations
 import json
 import math
 import re
-import sys
 import tomllib
 from dataclasses import dataclass
 from typing import Any
@@ -18,6 +17,10 @@ from pydantic import BaseModel, ValidationError
 
 from vdyn.errors import InputError, OptionError, Problem, first_per_key, given
 from vdyn.spec.models import Spec, submodel
+from vdyn.spec.source import MAX_BYTES, read_source, reset_stdin  # noqa: F401 (re-exported)
+
+#: Deepest nesting of tables and arrays accepted (the format needs 4).
+MAX_DEPTH = 32
 
 
 @dataclass(frozen=True)
@@ -42,48 +45,6 @@ class LoadedSpec:
         for part in dotted.split("."):
             node = getattr(node, part, None)
         return node
-
-
-_stdin_cache: bytes | None = None
-#: Largest spec file read (a vehicle spec is a few kB).
-MAX_BYTES = 10_000_000
-#: Deepest nesting of tables and arrays accepted (the format needs 4).
-MAX_DEPTH = 32
-
-
-def reset_stdin() -> None:
-    """Forget stdin read by an earlier command line in this process."""
-    global _stdin_cache
-    _stdin_cache = None
-
-
-def read_source(source: str) -> bytes:
-    global _stdin_cache
-    if source == "-":
-        if _stdin_cache is None:
-            stream = getattr(sys.stdin, "buffer", None)
-            if stream is None:
-                raise InputError("-", [Problem("", "cannot read standard input (it is closed)")])
-            try:
-                _stdin_cache = stream.read(MAX_BYTES + 1)
-            except (OSError, ValueError) as exc:
-                raise InputError(
-                    "-", [Problem("", f"cannot read standard input ({getattr(exc, 'strerror', None) or exc})")]
-                ) from None
-        data = _stdin_cache
-    else:
-        try:
-            with open(source, "rb") as fh:
-                data = fh.read(MAX_BYTES + 1)
-        except OSError as exc:
-            raise InputError(source, [Problem("", f"cannot read the file ({exc.strerror or exc})")]) from None
-        except ValueError as exc:  # e.g. a NUL byte in the path
-            raise InputError(source, [Problem("", f"cannot read the file ({exc})")]) from None
-    if len(data) > MAX_BYTES:
-        raise InputError(
-            source, [Problem("", f"too large (more than {MAX_BYTES} bytes, expected a TOML vehicle spec)")]
-        )
-    return data
 
 
 def _depth(value: Any) -> int:
@@ -367,8 +328,12 @@ def apply_values(data: dict[str, Any], values: list[tuple[str, object]], source:
 
 def load_spec(source: str, overrides: list[str] | None = None) -> LoadedSpec:
     """Read, parse, override and validate one spec. Raises :class:`InputError`."""
-    data = parse_toml(read_source(source), source)
-    data = apply_overrides(data, overrides or [], source)
+    return load_bytes(read_source(source), source, overrides or [])
+
+
+def load_bytes(raw: bytes, source: str, overrides: list[str]) -> LoadedSpec:
+    """Parse, override and validate the bytes ``raw`` of the spec ``source``."""
+    data = apply_overrides(parse_toml(raw, source), overrides, source)
     return LoadedSpec(validate_data(data, source), source)
 
 

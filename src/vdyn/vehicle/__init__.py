@@ -41,7 +41,7 @@ TIRE_FIELDS: tuple[str, ...] = (
 TIRE_FIELDS += ("contact_pressure", "tread_stiffness", "contact_length", "surface", "c1", "c2", "c3")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class TireData:
     """One axle's tyres (per tyre): ``[tires.<axle>]`` over the shared ``[tires]``."""
 
@@ -69,7 +69,7 @@ class TireData:
     c3: float | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class AxleData:
     """One axle: static load (N), track (m), roll stiffness (N·m/rad), roll-centre height (m),
     steer effects (rad/rad, rad/N: + toward the outside of the turn) and its tyres."""
@@ -91,7 +91,7 @@ class AxleData:
         return AxleTires(self.tire, self.static_load)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class Proportioning:
     """Front/rear brake proportioning (``[brakes.proportioning]``), pressures in Pa."""
 
@@ -101,7 +101,7 @@ class Proportioning:
     front_share: float | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class Brakes:
     """The brakes (``[brakes]``): torque gain per unit line pressure of each brake."""
 
@@ -110,7 +110,7 @@ class Brakes:
     proportioning: Proportioning | None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class Driveline:
     """The driveline (``[driveline]``): driven axle(s), axle type, differential, final drive."""
 
@@ -120,7 +120,7 @@ class Driveline:
     final_drive_ratio: float | None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class Aero:
     """Aerodynamic drag and rolling resistance (``[aero]``), SI."""
 
@@ -131,7 +131,7 @@ class Aero:
     center_of_pressure_ahead_of_cg: float | None = None  # m, side-force centre of pressure (- behind)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class RoadLoadData:
     """What ``road-load`` and ``stopping`` read besides the axle data (SI). Aerodynamic
     coefficients left out are None (the calculators take them as none: no force)."""
@@ -189,7 +189,7 @@ def _road_load_data(spec) -> RoadLoadData:
     )
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class Ride:
     """``[ride]``, per wheel, SI (N/m, kg, N·s/m, kg·m²); None where the spec leaves a key out."""
 
@@ -205,7 +205,7 @@ class Ride:
     pitch_inertia: float | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class SideView:
     """``[suspension.geometry]``: each end's equivalent trailing-arm pivot (m)."""
 
@@ -215,7 +215,7 @@ class SideView:
     front_pivot_length: float | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class SteeringGeometry:
     """The front wheels' steer axes (SI): lateral inclination λ and caster ν (rad), the
     kingpin offset d at the ground and the mechanical trail (m); None where not given."""
@@ -226,7 +226,7 @@ class SteeringGeometry:
     mechanical_trail: float | None = None
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class Vehicle:
     """A whole car, SI. ``front``/``rear`` hold the axle data; derived quantities are
     properties (None where an input is missing)."""
@@ -494,7 +494,7 @@ def radius_from_revs(tires, axle: str, rolling_radius: float | None) -> float | 
     return None if revs is None else 1000.0 / (2 * np.pi * revs)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class EngineData:
     """Full-load engine map (SI): ``curve`` = (speeds rad/s, values) with ``kind`` "torque"
     (N·m) or "power" (W); idle and redline speeds (rad/s, defaulted to the curve's ends),
@@ -507,7 +507,7 @@ class EngineData:
     inertia: float
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False, repr=False)
 class Powertrain:
     """Engine, gearbox and driveline (SI). ``engine``/``ratios`` are None when the spec has
     none; efficiencies default to 1 and inertias to 0 (a value left out adds nothing)."""

@@ -1,0 +1,50 @@
+"""The bytes of a spec: a file, or standard input (``-``, read once per command line).
+
+Kept apart from :mod:`vdyn.spec.loader` (which imports pydantic) so that a run whose spec is
+in the validated-vehicle cache (:mod:`vdyn.spec.cache`) reads it without the spec models.
+"""
+
+from __future__ import annotations
+
+import sys
+
+from vdyn.errors import InputError, Problem
+
+_stdin_cache: bytes | None = None
+#: Largest spec file read (a vehicle spec is a few kB).
+MAX_BYTES = 10_000_000
+
+
+def reset_stdin() -> None:
+    """Forget stdin read by an earlier command line in this process."""
+    global _stdin_cache
+    _stdin_cache = None
+
+
+def read_source(source: str) -> bytes:
+    global _stdin_cache
+    if source == "-":
+        if _stdin_cache is None:
+            stream = getattr(sys.stdin, "buffer", None)
+            if stream is None:
+                raise InputError("-", [Problem("", "cannot read standard input (it is closed)")])
+            try:
+                _stdin_cache = stream.read(MAX_BYTES + 1)
+            except (OSError, ValueError) as exc:
+                raise InputError(
+                    "-", [Problem("", f"cannot read standard input ({getattr(exc, 'strerror', None) or exc})")]
+                ) from None
+        data = _stdin_cache
+    else:
+        try:
+            with open(source, "rb") as fh:
+                data = fh.read(MAX_BYTES + 1)
+        except OSError as exc:
+            raise InputError(source, [Problem("", f"cannot read the file ({exc.strerror or exc})")]) from None
+        except ValueError as exc:  # e.g. a NUL byte in the path
+            raise InputError(source, [Problem("", f"cannot read the file ({exc})")]) from None
+    if len(data) > MAX_BYTES:
+        raise InputError(
+            source, [Problem("", f"too large (more than {MAX_BYTES} bytes, expected a TOML vehicle spec)")]
+        )
+    return data
