@@ -190,7 +190,7 @@ def run(
     for source in specs:
         try:
             if not axes:  # one run: the vehicle validated before, or validated now
-                from vdyn.spec.cache import load_vehicle
+                from vdyn.vehicle.cache import load_vehicle
 
                 results.append(compute(command, load_vehicle(source, overrides or []), kwargs))
                 continue

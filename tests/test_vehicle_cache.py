@@ -1,4 +1,4 @@
-"""The validated-vehicle cache (vdyn.spec.cache): a hit is the vehicle validation builds, and
+"""The validated-vehicle cache (vdyn.vehicle.cache): a hit is the vehicle validation builds, and
 anything that changes what validation would read gives a miss."""
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ import pytest
 
 from conftest import ROOT, VEHICLES, cli
 from vdyn.errors import InputError
-from vdyn.spec import cache, loader
-from vdyn.vehicle import Vehicle
+from vdyn.spec import loader
+from vdyn.vehicle import Vehicle, cache
 
 SALOON = str(VEHICLES / "rrl-lr314-saloon.toml")
 
