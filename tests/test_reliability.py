@@ -13,7 +13,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from conftest import ROOT, VDYN, VEHICLES, cli
+from conftest import ROOT, VDYN, VEHICLES, cli, vdyn_fast
 
 RWD = str(VEHICLES / "gillespie-rwd-sedan.toml")
 BRAKE = str(VEHICLES / "gillespie-brake-example.toml")
@@ -138,9 +138,22 @@ def test_shell_stdout_closed():
 
 
 @pytest.mark.skipif(not os.path.exists("/dev/full"), reason="needs /dev/full")
-def test_shell_disk_full_on_stdout():
-    proc = _sh(f"'{VDYN}' traction {RWD} -f csv > /dev/full")
+@pytest.mark.parametrize("sweep", ["", "--sweep road.mu=0.1:1.0:0.1"], ids=["one-off", "array sweep"])
+def test_shell_disk_full_on_stdout(sweep):
+    """Also for a sweep written as arrays, whose bytes go to stdout's byte stream."""
+    proc = _sh(f"'{VDYN}' traction {RWD} {sweep} -f csv > /dev/full")
     assert proc.returncode == 2 and proc.stderr == "vdyn: cannot write the output (No space left on device)\n"
+
+
+@pytest.mark.parametrize("fmt", ["csv", "json"])
+def test_an_array_sweep_through_the_console_script_is_written_in_order(fmt):
+    """The console script writes an array sweep's bytes to stdout's byte stream, after the
+    text written before them (the CSV header): the same output as the in-process run."""
+    args = ["traction", RWD, RWD, "--sweep", "road.mu=0.1:1.0:0.05", "-f", fmt]
+    proc = subprocess.run([str(VDYN), *args], capture_output=True, text=True, cwd=ROOT, timeout=60)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == vdyn_fast(*args, check=True).stdout
+    assert proc.stdout.count("\n") == (2 * 19 * 5 + 1 if fmt == "csv" else 2 * 19)
 
 
 # ---- hangs and memory ------------------------------------------------------------------------

@@ -317,10 +317,16 @@ class Lines:
         self._flush()
         self.parts.append(cells)
 
-    def render(self) -> str:
+    def render(self) -> bytes:
+        """The lines as UTF-8 bytes: the parts copied side by side into one matrix, the NUL
+        padding dropped by ``bytes.translate`` (faster than a boolean mask)."""
         self._flush()
-        matrix = np.hstack(self.parts)
-        return matrix[matrix != 0].tobytes().decode()
+        matrix = np.empty((self.lines, sum(p.shape[1] for p in self.parts)), dtype=np.uint8)
+        at = 0
+        for part in self.parts:
+            matrix[:, at : at + part.shape[1]] = part
+            at += part.shape[1]
+        return matrix.tobytes().translate(None, b"\0")
 
 
 def _text_of(cells: np.ndarray) -> str:
@@ -380,7 +386,7 @@ def _varies(rows: np.ndarray) -> bool:
 
 
 def csv_chunks(r: BatchResult, units: str, many: bool):
-    """(header, text) per chunk of points: the rows of :func:`vdyn.render.write_csv`."""
+    """(header, UTF-8 bytes) per chunk of points: the rows of :func:`vdyn.render.write_csv`."""
     cols = [c for c, _ in r.context] + r.columns
     header = (["vehicle"] if many else []) + [c.key(units) for c in cols]
     per = max(1, CHUNK // max(r.nrows, 1))
@@ -412,7 +418,7 @@ def _dumps(text: str) -> str:
 
 
 def json_chunks(r: BatchResult, units: str):
-    """Text per chunk of points: the lines of :func:`vdyn.render.write_json`."""
+    """UTF-8 bytes per chunk of points: the lines of :func:`vdyn.render.write_json`."""
     per = max(1, CHUNK // max(r.nrows, 1))
     context = [(c, _per_point(v, r.points)) for c, v in r.context]
     summary = [(c, _per_point(v, r.points)) for c, v in r.summary]

@@ -652,6 +652,21 @@ class _Stdout:
     def write(self, text: str) -> int:
         return self._call("write", text)
 
+    def write_bytes(self, data: bytes) -> None:
+        """UTF-8 bytes straight to the byte stream under the text one (flushed first, so the
+        order of the output is kept); as text where there is none."""
+        buffer = getattr(self._stream, "buffer", None)
+        if buffer is None or getattr(self._stream, "encoding", "").lower().replace("-", "") != "utf8":
+            self._call("write", data.decode())
+            return
+        self._call("flush")
+        try:
+            buffer.write(data)
+        except OSError as exc:
+            raise OutputError(exc.errno, exc.strerror or str(exc)) from None
+        except ValueError as exc:
+            raise OutputError(errno.EBADF, str(exc)) from None
+
     def flush(self) -> None:
         self._call("flush")
 

@@ -84,13 +84,24 @@ def as_json(result: Result, units: str) -> dict[str, Any]:
     return obj
 
 
+def write_bytes(out: TextIO, data: bytes) -> None:
+    """Write UTF-8 ``data`` to the text stream ``out``: straight to its byte stream where it
+    offers one (``write_bytes``, as the CLI's stdout does: a large sweep is not decoded and
+    encoded again), else as text."""
+    raw = getattr(out, "write_bytes", None)
+    if raw is not None:
+        raw(data)
+    else:
+        out.write(data.decode())
+
+
 def write_json(results: list[Result], units: str, out: TextIO) -> None:
     for r in results:
         if not isinstance(r, Result):  # a sweep evaluated as arrays (vdyn.batch.BatchResult)
             from vdyn.batch import json_chunks
 
-            for text in json_chunks(r, units):
-                out.write(text)
+            for data in json_chunks(r, units):
+                write_bytes(out, data)
             continue
         out.write(json.dumps(as_json(r, units), allow_nan=False) + "\n")
 
@@ -135,11 +146,11 @@ def write_csv(
         if not isinstance(r, Result):  # a sweep evaluated as arrays (vdyn.batch.BatchResult)
             from vdyn.batch import csv_chunks
 
-            for header, text in csv_chunks(r, units, many):
+            for header, data in csv_chunks(r, units, many):
                 if header != header_written:
                     writer.writerow(header)
                     header_written = header
-                out.write(text)
+                write_bytes(out, data)
             continue
         if _summary_as_row(r):
             cols = [c for c, _ in r.context] + [c for c, _ in r.summary]
