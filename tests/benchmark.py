@@ -50,6 +50,7 @@ def perturbed_specs(folder: Path, count: int) -> list[str]:
     import re
 
     sources = sorted(VEHICLES.glob("*.toml"))
+    shutil.copytree(VEHICLES / "tyres", folder / "tyres")  # the .tir files the specs name
     out = []
     for i in range(count):
         src = sources[i % len(sources)]
