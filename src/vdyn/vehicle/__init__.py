@@ -1,7 +1,8 @@
 """The vehicle model: every spec value a calculator may use, SI, read from the validated spec
 once (:meth:`Vehicle.from_spec`), with the derived quantities computed there.
 
-Frozen dataclasses: a calculator reads the vehicle, never the spec. A value the spec leaves
+Frozen dataclasses (without generated ``__eq__``/``__repr__``: vehicles are never compared,
+and each generated method costs start-up time): a calculator reads the vehicle, never the spec. A value the spec leaves
 out is ``None`` here (or its documented default); :data:`SPEC_KEYS` maps each dotted spec
 key to the vehicle attribute that holds it, so "missing; COMMAND needs it" errors name the
 key the user writes. The precedence rules (tyre model, yaw inertia, per-axle tyre values)
