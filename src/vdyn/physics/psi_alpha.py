@@ -26,6 +26,7 @@ from vdyn.physics.tires.combined import CombinedCurve
 BOTH_AXLES_TOLERANCE = 1e-3
 DRIVE_PASSES = 4  # fixed-point passes of the steady drive force (it changes the slips it depends on)
 DRIVE_LEVELS = 64  # the level grid the drive force is solved on (interpolated between)
+CURVE_CACHE = 4  # wheel-curve sets each axle keeps (PsiAxle._curves)
 LIMIT_CHUNK = 26  # levels of the saturation scan per call (0.5 g): the scan stops at the first failure
 
 
@@ -74,7 +75,7 @@ class PsiAxle:
     compliance: float = 0.0
     drive_share: float = 0.0
     drive: tuple | None = None  # (levels, drive force N, body x-acceleration m/s²) of the turn
-    _cache: tuple | None = field(default=None, repr=False)
+    _cache: dict | None = field(default=None, repr=False)
 
     def steady(self, y):
         """(drive force on this axle, longitudinal load transfer per wheel) at levels y (N)."""
@@ -101,16 +102,23 @@ class PsiAxle:
 
     def _curves(self, level):
         """The two wheels' combined-slip curves at ``level``, one curve over (outer, inner)
-        (the solvers ask for the same levels at many slip angles in a row: the last set is
-        kept)."""
-        key = (level.shape, level.tobytes(), id(self.drive))
-        if self._cache is not None and self._cache[0] == key:
-            return self._cache[1]
+        (the solvers ask for the same levels at many slip angles in a row, and come back to
+        a set after a few others: the last :data:`CURVE_CACHE` sets are kept)."""
+        key = (level.shape, level.tobytes())
+        cache = self._cache
+        if cache is None:
+            cache = self._cache = {}
+        kept = cache.get(key)
+        if kept is not None and kept[0] is self.drive:  # the drive they were built with (kept alive)
+            return kept[1]
         outer, inner = self.wheel_loads(level)
         drive = self.steady(level)[0] / 2  # each driven wheel carries half the axle's drive
         fz = np.stack(np.broadcast_arrays(outer, inner))  # both wheels in one curve: (outer, inner) first
         curves = CombinedCurve(self.tire, fz, np.broadcast_to(drive, fz.shape))
-        self._cache = (key, curves)
+        cache.pop(key, None)
+        if len(cache) >= CURVE_CACHE:
+            del cache[next(iter(cache))]  # the oldest set
+        cache[key] = (self.drive, curves)
         return curves
 
     def psi(self, alpha, y):
@@ -144,7 +152,9 @@ class PsiAxle:
         y = np.asarray(y, dtype=float)
         alpha = phys.rising_branch_slip(self.psi, y)
         a = np.nan_to_num(alpha)
-        partial_alpha = (self.psi(a + h, y) - self.psi(np.maximum(a - h, 0.0), y)) / (a + h - np.maximum(a - h, 0.0))
+        below = np.maximum(a - h, 0.0)
+        both = self.psi(np.stack([a + h, below], axis=-1), y[..., None])  # one call at the levels y
+        partial_alpha = (both[..., 0] - both[..., 1]) / (a + h - below)
         lo = np.maximum(y - h, 0.0)
         partial_level = (self.psi(a, y + h) - self.psi(a, lo)) / (y + h - lo)
         slope = phys.slope_along_solution(partial_alpha, partial_level, 1.0)
