@@ -156,7 +156,7 @@ def fixed_point_level(
     start,
     *,
     passes: int = 30,
-    settle: float = 1e-7,
+    settle: float = 1e-4,
     tol: float = 1e-15,
 ):
     """y = ψ(y) at every point (ψ evaluated for all points at once): the level at which a
