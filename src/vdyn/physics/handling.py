@@ -39,8 +39,8 @@ def rising_branch_slip(psi: PsiFunction, levels, *, grid=ALPHA_GRID, iterations:
 
     The first crossing on the grid brackets the root — found on every :data:`COARSE`-th
     point, then within that coarse cell on the full grid (levels the coarse points never
-    reach are scanned on the full grid, so that a narrow peak above the level is still
-    found); the Illinois method (modified regula falsi, superlinear) then refines every
+    reach, next to the coarse maximum on the full grid, so that a narrow peak above the
+    level is still found); the Illinois method (modified regula falsi, superlinear) then refines every
     level at once, each level until its ψ is within ``tol`` of y — a few steps where
     bisection needed 32. The bracket is kept, and a step that has not halved it over two
     steps is followed by a bisection, so that a curve with a kink or a jump inside the
@@ -85,11 +85,14 @@ def rising_branch_slip(psi: PsiFunction, levels, *, grid=ALPHA_GRID, iterations:
 
 def _first_reached(psi: PsiFunction, y: np.ndarray, grid: np.ndarray):
     """(j, ψ(grid[j−1]) − y, ψ(grid[j]) − y, reached): per level, the first grid index where
-    ψ ≥ y (0 for levels ≤ 0), by the coarse points, then the coarse cell on the full grid."""
+    ψ ≥ y (0 for levels ≤ 0), by the coarse points, then the coarse cell on the full grid;
+    a level no coarse point reaches is searched on the full grid next to the coarse
+    maximum (the two coarse cells beside it), where a peak narrower than a coarse cell, or
+    a wheel locking between two coarse points, lies."""
     n = grid.size
     idx = coarse_indices(n)
-    values = psi(grid[idx][None, :], y[:, None])
-    reached = values >= y[:, None]
+    coarse = psi(grid[idx][None, :], y[:, None])
+    reached = coarse >= y[:, None]
     reached[:, 0] |= y <= 0
     ok = np.asarray(reached.any(axis=1))
     jc = np.argmax(reached, axis=1)
@@ -104,16 +107,17 @@ def _first_reached(psi: PsiFunction, y: np.ndarray, grid: np.ndarray):
     j = np.where(jc == 0, 0, window[rows, k])
     f_hi = values[rows, k] - y
     f_lo = values[rows, np.maximum(k - 1, 0)] - y
-    if not ok.all():  # a peak above the level may lie between two coarse points: the full grid
+    if not ok.all():  # a peak above the level may lie between two coarse points: next to the coarse maximum
+        top = idx[np.maximum(np.argmax(coarse, axis=1) - 1, 0)]
+        window = np.minimum(top[:, None] + np.arange(2 * COARSE + 1), n - 1)
+        near = psi(grid[window], y[:, None])  # all levels: the same wheel curves again
         miss = np.nonzero(~ok)[0]
-        full = psi(grid[None, :], y[miss, None])
-        hit = full >= y[miss, None]
-        jm = np.argmax(hit, axis=1)
-        sub = np.arange(miss.size)
+        hit = near[miss] >= y[miss, None]
+        km = np.argmax(hit, axis=1)
         ok[miss] = hit.any(axis=1)
-        j[miss] = jm
-        f_hi[miss] = full[sub, jm] - y[miss]
-        f_lo[miss] = full[sub, np.maximum(jm - 1, 0)] - y[miss]
+        j[miss] = window[miss, km]
+        f_hi[miss] = near[miss, km] - y[miss]
+        f_lo[miss] = near[miss, np.maximum(km - 1, 0)] - y[miss]
     return j, f_lo, f_hi, ok
 
 

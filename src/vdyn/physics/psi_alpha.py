@@ -156,7 +156,8 @@ class PsiAxle:
         both = self.psi(np.stack([a + h, below], axis=-1), y[..., None])  # one call at the levels y
         partial_alpha = (both[..., 0] - both[..., 1]) / (a + h - below)
         lo = np.maximum(y - h, 0.0)
-        partial_level = (self.psi(a, y + h) - self.psi(a, lo)) / (y + h - lo)
+        both = self.psi(np.stack([a, a], axis=-1), np.stack([y + h, lo], axis=-1))  # one set of wheel curves
+        partial_level = (both[..., 0] - both[..., 1]) / (y + h - lo)
         slope = phys.slope_along_solution(partial_alpha, partial_level, 1.0)
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(np.isfinite(alpha), 1.0 / slope, np.nan) + self.shift_rate()
