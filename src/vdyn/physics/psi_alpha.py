@@ -76,6 +76,7 @@ class PsiAxle:
     drive_share: float = 0.0
     drive: tuple | None = None  # (levels, drive force N, body x-acceleration m/s²) of the turn
     _cache: dict | None = field(default=None, repr=False)
+    _slip_cache: tuple | None = field(default=None, repr=False)
 
     def steady(self, y):
         """(drive force on this axle, longitudinal load transfer per wheel) at levels y (N)."""
@@ -142,15 +143,28 @@ class PsiAxle:
         """dΔ/dy (rad per unit level): Δ is linear in y."""
         return self.roll_steer * self.roll_gradient * G0 + self.compliance * self.static_load
 
+    def rising_slip(self, y):
+        """α on the rising branch at levels y (:func:`vdyn.physics.handling.rising_branch_slip`;
+        the last set of levels solved is kept, with the drive it was solved with: ``slip``
+        and ``slip_per_psi`` ask for the same levels in a row)."""
+        y = np.asarray(y, dtype=float)
+        key = (y.shape, y.tobytes())
+        kept = self._slip_cache
+        if kept is not None and kept[0] == key and kept[1] is self.drive:
+            return kept[2]
+        alpha = phys.rising_branch_slip(self.psi, y)
+        self._slip_cache = (key, self.drive, alpha)
+        return alpha
+
     def slip(self, y):
         """Effective slip angle α + Δ on the rising branch (NaN beyond the axle's reach)."""
-        return phys.rising_branch_slip(self.psi, y) + self.shift(y)
+        return self.rising_slip(y) + self.shift(y)
 
     def slip_per_psi(self, y, h: float = 1e-5):
         """d(α + Δ)/dψ along the solution (rad per unit ψ), by
         :func:`vdyn.physics.handling.slope_along_solution` — the envelope's slope too."""
         y = np.asarray(y, dtype=float)
-        alpha = phys.rising_branch_slip(self.psi, y)
+        alpha = self.rising_slip(y)
         a = np.nan_to_num(alpha)
         below = np.maximum(a - h, 0.0)
         both = self.psi(np.stack([a + h, below], axis=-1), y[..., None])  # one call at the levels y
