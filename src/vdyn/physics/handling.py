@@ -121,12 +121,12 @@ def _first_reached(psi: PsiFunction, y: np.ndarray, grid: np.ndarray):
     return j, f_lo, f_hi, ok
 
 
-def peak_psi(psi: PsiFunction, levels, *, grid=ALPHA_GRID, points: int = 16, iterations: int = 12, tol: float = 1e-8):
+def peak_psi(psi: PsiFunction, levels, *, grid=ALPHA_GRID, points: int = 48, iterations: int = 12, tol: float = 1e-8):
     """The highest psi each curve reaches, per level: the grid maximum (found on every
     :data:`COARSE`-th point, then on the full grid next to the coarse maximum), refined
     between its neighbours by a vectorised zoom — ``points`` equally spaced points across the
-    bracket per step, the bracket then the two cells beside the best of them (8.5 times
-    narrower for 16 points) — at most ``iterations`` steps, until every bracket is narrower
+    bracket per step, the bracket then the two cells beside the best of them (24.5 times
+    narrower for 48 points) — at most ``iterations`` steps, until every bracket is narrower
     than ``tol`` (rad: the peak's value is then exact to about psi''·tol², far below 1e-12).
     Never above the true peak: the answer is the largest value evaluated."""
     y = np.atleast_1d(np.asarray(levels, dtype=float))
