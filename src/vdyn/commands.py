@@ -248,7 +248,7 @@ CALCULATORS: dict[str, Calculator] = {
                 "--no-drive: the classic diagram.",
             ),
         },
-        Cost(900.0, 0.5, "levels", 150),
+        Cost(600.0, 0.5, "levels", 150),
         short_help="Nonlinear handling: limit, plough or spin.",
         help="Non-linear steady-state handling: psi–alpha curves, limit, plough or spin (Harris & Riley LR 314 §3).",
         example="vdyn handling-diagram vehicles/saab-9-3.toml --radius 100 --plot psi.png",
@@ -451,7 +451,7 @@ CALCULATORS["acceleration"] = Calculator(
             help="Speeds of the rows, >= 0: list or START:STOP:STEP, unit optional (bare numbers km/h).",
         ),
     },
-    cost=Cost(35.0, 0.05, "speeds", 45),
+    cost=Cost(35.0, 0.1, "speeds", 45),
     short_help="Power-limited acceleration: gears, top speed, times.",
     help="Power-limited acceleration through the gears: tractive effort, effective mass, shift points, top speed, "
     "0-100 km/h and 400 m times, traction capped (Gillespie ch. 2).",
