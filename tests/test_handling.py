@@ -323,7 +323,11 @@ def test_last_passing_level_is_first_failures_answer(edge, slope, shape, chunk):
         return margin(y)
 
     got = last_passing_level(counted, 0.0, 3.0, steps=150, chunk=chunk)
-    assert got == first_failure(lambda y: margin(y) >= 0, 0.0, 3.0, steps=150)
+    answer = first_failure(lambda y: margin(y) >= 0, 0.0, 3.0, steps=150)
+    assert got == answer
+    for enough in (0.5 * edge, edge - 1e-7, edge + 1e-7, edge + 0.05):  # needed only below enough
+        bounded = last_passing_level(margin, 0.0, 3.0, steps=150, chunk=chunk, enough=enough)
+        assert bounded == answer or enough <= bounded <= answer
     singles = sum(1 for c in calls if c == 1)
     # the refinement: a few single levels where first_failure evaluated 240 (bisection-like
     # steps where the margin is exactly 0 up to the edge)

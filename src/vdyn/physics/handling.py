@@ -227,8 +227,9 @@ def last_passing_level(
     ``first_failure`` does. Returns the last passing level of the last round.
 
     A caller that needs the answer only below ``enough`` gets, once the margin is known to
-    pass at the level of the last round just above ``enough`` (one evaluation), that level
-    instead: a passing level at or above ``enough`` and at or below the answer.
+    pass at or above it (the scan's last passing level, or one evaluation at the level of
+    the last round just above ``enough``), that level instead: a passing level at or above
+    ``enough`` and at or below the answer.
     """
     grid = np.linspace(lo, hi, steps + 1)
     size = chunk or grid.size
@@ -265,6 +266,8 @@ def last_passing_level(
 
     left = rounds
     p, fp, q, fq = a, fa, b, fb  # the bracket of the crossing: margin(p) >= 0 > margin(q)
+    if enough is not None and enough <= a:
+        return float(a)
     if enough is not None and a <= enough < b:
         floor = rounds_from(a, b, enough, rounds)[1]
         if floor < b:

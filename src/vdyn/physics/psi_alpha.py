@@ -190,9 +190,11 @@ class PsiAxle:
         """The highest ψ the curve reaches at level y."""
         return phys.peak_psi(self.psi, y)
 
-    def limit(self) -> float:
-        """The level at which the axle's peak ψ falls below the level (its saturation)."""
-        y = phys.last_passing_level(lambda y: self.peak(y) - y, 0.0, 3.0, steps=150, chunk=LIMIT_CHUNK)
+    def limit(self, enough: float | None = None) -> float:
+        """The level at which the axle's peak ψ falls below the level (its saturation); a
+        caller that needs it only below ``enough`` may get a level between ``enough`` and it
+        (:func:`vdyn.physics.handling.last_passing_level`)."""
+        y = phys.last_passing_level(lambda y: self.peak(y) - y, 0.0, 3.0, steps=150, chunk=LIMIT_CHUNK, enough=enough)
         return 3.0 if y is None else y
 
 
@@ -245,7 +247,8 @@ class PsiAlphaCar:
         rolling_coefficient : float
             Rolling-resistance coefficient f_r (-).
         """
-        top = min(self.front.limit(), self.rear.limit())
+        front = self.front.limit()
+        top = min(front, self.rear.limit(enough=front))  # the rear's only where it is the lower
         levels = np.linspace(0.0, 1.05 * top, DRIVE_LEVELS)
         front_static, rear_static = self.front.static_load, self.rear.static_load
         for _ in range(DRIVE_PASSES):
@@ -277,7 +280,8 @@ class PsiAlphaCar:
         """Largest y both axles reach, and the axle that limits there: ``both`` when the two
         saturate within :data:`BOTH_AXLES_TOLERANCE` of each other (no tie-break that flips
         with 1 N of load)."""
-        yf, yr = self.front.limit(), self.rear.limit()
+        yf = self.front.limit()
+        yr = self.rear.limit(enough=yf + 2 * BOTH_AXLES_TOLERANCE)  # exact where it can tie or limit
         if abs(yf - yr) <= BOTH_AXLES_TOLERANCE:
             return min(yf, yr), "both"
         return (yf, "front") if yf < yr else (yr, "rear")
