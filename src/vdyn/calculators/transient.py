@@ -230,11 +230,6 @@ def transient(
         values = {n: np.full(v.shape, np.nan) for n in names}
         at_ref = {n: np.full(1, np.nan) for n in names}
 
-    def cell(name, x):
-        if name == "stable":
-            return None if model is None else bool(x)
-        return finite_or_none(x)
-
     summary = [
         (Column("reference_speed", "speed"), v_ref),
         (Column("understeer_gradient", "gradient"), k),
@@ -263,7 +258,8 @@ def transient(
         }
     if table == "speeds":
         columns = SPEED_COLUMNS
-        rows = [[float(v[i]), *[cell(n, values[n][i]) for n in names]] for i in range(v.size)]
+        cells = (_cells(n, values[n], model is not None) for n in names)
+        rows = [list(r) for r in zip(v.tolist(), *cells, strict=True)]
     elif model is None:
         columns, rows = (STEP_COLUMNS if table == "step" else FREQUENCY_COLUMNS), []
     elif table == "step":
@@ -286,3 +282,11 @@ def transient(
             for i, f in enumerate(FREQUENCIES)
         ]
     return Result("transient", vehicle.name, vehicle.source, summary, columns, rows, notes, plot_data=plot_data)
+
+
+def _cells(name: str, x: np.ndarray, model: bool) -> list:
+    """One column's cells: the flag ``stable`` as a bool (None without a model), any other
+    value a float or None where not finite (:func:`vdyn.result.finite_or_none`, by column)."""
+    if name == "stable":
+        return [bool(b) if model else None for b in np.asarray(x).tolist()]
+    return [f if math.isfinite(f) else None for f in np.asarray(x, dtype=float).tolist()]
