@@ -26,7 +26,7 @@ from vdyn.physics.tires.combined import CombinedCurve
 BOTH_AXLES_TOLERANCE = 1e-3
 DRIVE_PASSES = 4  # fixed-point passes of the steady drive force (it changes the slips it depends on)
 DRIVE_LEVELS = 64  # the level grid the drive force is solved on (interpolated between)
-CURVE_CACHE = 4  # wheel-curve sets each axle keeps (PsiAxle._curves)
+CURVE_CACHE = 3  # wheel-curve sets each axle keeps (PsiAxle._curves)
 LIMIT_CHUNK = 26  # levels of the saturation scan per call (0.5 g): the scan stops at the first failure
 
 
@@ -104,7 +104,7 @@ class PsiAxle:
     def _curves(self, level):
         """The two wheels' combined-slip curves at ``level``, one curve over (outer, inner)
         (the solvers ask for the same levels at many slip angles in a row, and come back to
-        a set after a few others: the last :data:`CURVE_CACHE` sets are kept)."""
+        a set after one or two others: the last :data:`CURVE_CACHE` sets are kept)."""
         key = (level.shape, level.tobytes())
         cache = self._cache
         if cache is None:
@@ -183,6 +183,7 @@ class PsiAxle:
         where the shifted grid does not reach."""
         grid = np.asarray(grid, dtype=float)
         y = phys.fixed_point_level(lambda y: self.psi(grid, y), np.zeros_like(grid), passes=passes)
+        self._cache = None  # the passes' wheel curves (each at its own levels) are of no further use
         shifted = np.maximum.accumulate(grid + self.shift(y))
         return np.interp(grid, shifted, y, left=np.nan, right=np.nan)
 
