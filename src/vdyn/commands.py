@@ -797,6 +797,12 @@ def _road_load():
     return road_load
 
 
+def _road_load_batch():
+    from vdyn.calculators.road_load import road_load_batch
+
+    return road_load_batch
+
+
 def _stopping():
     from vdyn.calculators.stopping import stopping
 
@@ -844,12 +850,13 @@ CALCULATORS["road-load"] = Calculator(
             help="End speed of the coast-down, below --speed.",
         ),
     },
-    cost=Cost(2.0, 0.01, "speeds", 21),
+    cost=Cost(2.0, 0.01, "speeds", 21, sweep_point=0.002),
     short_help="Aero forces in a wind, rolling resistance, grade, road load, coast-down.",
     help="Road loads per speed: drag, lift, side force and moments in a wind, rolling resistance, grade, "
     "road-load power; coast-down from --speed (Gillespie ch. 4, eq. 3-10).",
     example="vdyn road-load vehicles/gillespie-heavy-truck.toml --speed 67mph --units us",
     plot=True,
+    batch=_road_load_batch,
 )
 
 CALCULATORS["stopping"] = Calculator(

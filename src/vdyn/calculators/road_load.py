@@ -3,7 +3,7 @@ total road load and its power per speed; coast-down from a speed (Gillespie ch. 
 
 from __future__ import annotations
 
-import math
+import copy
 
 import numpy as np
 
@@ -12,7 +12,7 @@ from vdyn.errors import OptionError
 from vdyn.physics import road_load as phys
 from vdyn.physics.aero import air_drag_factor
 from vdyn.physics.loads import mass_of_weight
-from vdyn.result import Column, Result, finite_or_none
+from vdyn.result import Column, Result
 from vdyn.units import display_size
 from vdyn.vehicle import Vehicle
 
@@ -98,12 +98,18 @@ AERO_NEEDS = (
 NEEDS = (*weight_needs(always=False), *AERO_NEEDS)
 
 
+def _or_zero(x):
+    """A coefficient the spec may leave out (None: none), as a number or array."""
+    return 0.0 if x is None else x
+
+
 class RoadLoadModel:
     """The road-load forces of one vehicle as functions of speed (SI), from its spec data.
 
     Coefficients left out are none (0), as the contract says; what an absent key removes is
     listed in :attr:`absent`. Used by ``road-load`` and ``stopping``, whose tables
-    (:data:`NEEDS`, :func:`weight_needs`) hold what it needs.
+    (:data:`NEEDS`, :func:`weight_needs`) hold what it needs. A swept value is an array of
+    shape (points, 1) (:mod:`vdyn.batch`), and so is every force that depends on it.
     """
 
     def __init__(self, v: Vehicle):
@@ -113,8 +119,8 @@ class RoadLoadModel:
         self.grade = rl.grade
         self.density = a.air_density
         self.f_o = a.rolling_resistance_coefficient
-        self.f_1 = rl.rolling_resistance_linear_coefficient or 0.0
-        self.f_s = rl.rolling_resistance_speed_coefficient or 0.0
+        self.f_1 = _or_zero(rl.rolling_resistance_linear_coefficient)
+        self.f_s = _or_zero(rl.rolling_resistance_speed_coefficient)
         self.cd = a.drag_coefficient
         lift_front, lift_rear = rl.lift_coefficient_front, rl.lift_coefficient_rear
         self.cl = lift_front + lift_rear if lift_front is not None and lift_rear is not None else rl.lift_coefficient
@@ -131,24 +137,33 @@ class RoadLoadModel:
         #: the two big road loads the spec leaves out (the others are zero for most cars)
         self.absent = [name for name, c in (("drag", self.cd), ("rolling resistance", self.f_o)) if c is None]
 
-    @property
-    def mass(self) -> float | None:
-        return None if self.weight is None else float(mass_of_weight(self.weight))
+    def take(self, start: int, stop: int) -> RoadLoadModel:
+        """The model of the points ``start:stop`` of a sweep (values of shape (points, 1) cut)."""
+        part = copy.copy(self)
+        for name, value in vars(self).items():
+            if isinstance(value, np.ndarray) and value.ndim == 2:
+                setattr(part, name, value[start:stop])
+        return part
 
-    def required_mass(self) -> float:
+    @property
+    def mass(self):
+        return None if self.weight is None else mass_of_weight(self.weight)
+
+    def required_mass(self):
         """M (kg) where the command required the weight (its ``require()`` has passed)."""
         if self.weight is None:
             raise RuntimeError("the weight was required but is missing")
-        return float(mass_of_weight(self.weight))
+        return mass_of_weight(self.weight)
 
     @property
-    def drag_factor(self) -> float:
+    def drag_factor(self):
         """½ρC_D·A (N/(m/s)²), 0 without drag data."""
         return air_drag_factor(self.density, self.cd, self.area)
 
     @property
-    def constant_rolling(self) -> bool:
-        return self.f_1 == 0.0 and self.f_s == 0.0
+    def constant_rolling(self):
+        """f_r does not depend on speed (per point where f_1 or f_s is swept)."""
+        return (np.asarray(self.f_1) == 0.0) & (np.asarray(self.f_s) == 0.0)
 
     def rolling_coefficient(self, speed):
         if self.f_o is None:
@@ -160,17 +175,25 @@ class RoadLoadModel:
             return np.zeros_like(np.asarray(speed, dtype=float))
         return phys.rolling_resistance(self.weight, self.rolling_coefficient(speed), self.grade)
 
-    def grade_force(self) -> float:
-        return 0.0 if self.weight is None else float(phys.grade_force(self.weight, self.grade))
+    def grade_force(self):
+        return 0.0 if self.weight is None else phys.grade_force(self.weight, self.grade)
+
+    def _air(self, speed, wind, wind_angle):
+        vx, vy = phys.relative_wind(speed, wind, wind_angle)
+        air = phys.air_speed(vx, vy)
+        return vx, vy, air, phys.dynamic_pressure(self.density, air)
+
+    def drag(self, speed, wind=0.0, wind_angle=0.0):
+        """The drag (N) at ground speeds ``speed``: :meth:`aero`'s ``"drag"`` alone."""
+        vx, _, _, q = self._air(speed, wind, wind_angle)
+        return phys.drag_force(q, _or_zero(self.cd), _or_zero(self.area), vx)
 
     def aero(self, speed, wind=0.0, wind_angle=0.0) -> dict:
         """Air speed, yaw angle and every aerodynamic force and moment at ground speeds ``speed``."""
-        vx, vy = phys.relative_wind(speed, wind, wind_angle)
-        air = phys.air_speed(vx, vy)
+        vx, vy, air, q = self._air(speed, wind, wind_angle)
         beta = phys.aerodynamic_yaw_angle(vx, vy)
-        q = phys.dynamic_pressure(self.density, air)
-        area = self.area or 0.0
-        length = self.length or 0.0
+        area = _or_zero(self.area)
+        length = _or_zero(self.length)
 
         def moment(c, yawed=False):
             if c is None:
@@ -180,9 +203,9 @@ class RoadLoadModel:
         return {
             "air_speed": air,
             "yaw": beta,
-            "drag": phys.drag_force(q, self.cd or 0.0, area, vx),
-            "lift": phys.lift_force(q, self.cl or 0.0, area),
-            "side": phys.side_force(q, self.cs or 0.0, area, beta),
+            "drag": phys.drag_force(q, _or_zero(self.cd), area, vx),
+            "lift": phys.lift_force(q, _or_zero(self.cl), area),
+            "side": phys.side_force(q, _or_zero(self.cs), area, beta),
             "pitch": moment(self.cpm),
             "yaw_moment": moment(self.cym, True),
             "roll": moment(self.crm, True),
@@ -193,29 +216,51 @@ class RoadLoadModel:
 
         def force(v):
             f = self.rolling(v) + self.grade_force() + extra
-            return f + self.aero(v, wind, wind_angle)["drag"] if drag else f
+            return f + self.drag(v, wind, wind_angle) if drag else f
 
         return force
 
-    def stop(self, initial, final=0.0, *, wind=0.0, wind_angle=0.0, extra=0.0, drag=True):
-        """(time s, distance m) from ``initial`` down to ``final`` speed: Gillespie eq. 3-10's
-        closed forms in still air with a constant f_r, else the numerical integral."""
-        t, x = self.stops([initial], final, wind=wind, wind_angle=wind_angle, extra=extra, drag=drag)
-        return float(t[0]), float(x[0])
-
     def stops(self, initial, final=0.0, *, wind=0.0, wind_angle=0.0, extra=0.0, drag=True):
-        """:meth:`stop` for an array of initial speeds: (times, distances) arrays."""
+        """(times s, distances m) from each of the ``initial`` speeds down to ``final``:
+        Gillespie eq. 3-10's closed forms in still air with a constant f_r, else the numerical
+        integral. Arrays (initial speeds,), or (points, initial speeds) where a swept value
+        enters; ``extra`` (brakes) a number or an array (points, 1)."""
         v0 = np.asarray(initial, dtype=float)
-        if wind == 0.0 and self.constant_rolling:
-            f0 = float(self.rolling(0.0)) + self.grade_force() + extra
+        closed = np.asarray(self.constant_rolling & (wind == 0.0))
+        out = []
+        if closed.any():
+            f0 = self.rolling(0.0) + self.grade_force() + extra
             c = self.drag_factor if drag else 0.0
-            return (
-                phys.stop_time_closed(self.required_mass(), f0, c, v0, final),
-                phys.stop_distance_closed(self.required_mass(), f0, c, v0, final),
+            mass = self.required_mass()
+            out.append(
+                (phys.stop_time_closed(mass, f0, c, v0, final), phys.stop_distance_closed(mass, f0, c, v0, final))
             )
-        force = self.retarding(wind, wind_angle, extra, drag)
-        pairs = [phys.stop_integrals(self.required_mass(), force, v, final) for v in v0]
-        return np.array([p[0] for p in pairs]), np.array([p[1] for p in pairs])
+        if not closed.all():
+            force = self.retarding(wind, wind_angle, extra, drag)
+            pairs = [phys.stop_integrals(self.required_mass(), force, v, final) for v in v0.tolist()]
+            out.append(tuple(np.stack(np.broadcast_arrays(*(p[k] for p in pairs)), axis=-1) for k in (0, 1)))
+        if len(out) == 1:
+            return out[0]
+        return tuple(np.where(closed, a, b) for a, b in zip(out[0], out[1], strict=True))
+
+    def stops_by_chunk(self, points: int, initial, final=0.0, **kw):
+        """:meth:`stops` of every point of a sweep, a few hundred points at a time where the
+        numerical integral runs (its arrays are (points, 1024) per speed)."""
+        if points <= CHUNK or np.asarray(self.constant_rolling & (kw.get("wind", 0.0) == 0.0)).all():
+            return self.stops(initial, final, **kw)
+        extra = kw.pop("extra", 0.0)
+        parts = []
+        for start in range(0, points, CHUNK):
+            stop = min(start + CHUNK, points)
+            part_extra = extra[start:stop] if isinstance(extra, np.ndarray) and extra.ndim == 2 else extra
+            t, x = self.take(start, stop).stops(initial, final, extra=part_extra, **kw)
+            shape = (stop - start, np.size(initial))
+            parts.append((np.broadcast_to(t, shape), np.broadcast_to(x, shape)))
+        return np.vstack([p[0] for p in parts]), np.vstack([p[1] for p in parts])
+
+
+#: Points whose numerical stop integrals are evaluated at once (arrays of CHUNK × 1024).
+CHUNK = 256
 
 
 def road_load(
@@ -223,7 +268,29 @@ def road_load(
 ) -> Result:
     """Road-load forces per ground speed (Gillespie ch. 4) in a wind of ``wind`` m/s against the
     car from ``wind_angle`` rad; summary at ``speed`` with the coast-down to ``coast_to`` (SI;
-    the defaults are the registry's, :mod:`vdyn.commands`)."""
+    the defaults are the registry's, :mod:`vdyn.commands`).
+
+    The one-off run is the sweep's array form (:func:`road_load_batch`) at one point: one
+    implementation, so a sweep and a single run cannot disagree."""
+    return road_load_batch(
+        vehicle, 1, speeds=speeds, wind=wind, wind_angle=wind_angle, speed=speed, coast_to=coast_to
+    ).result(0)
+
+
+def road_load_batch(
+    vehicle: Vehicle,
+    points: int,
+    *,
+    speeds: list[float],
+    wind: float,
+    wind_angle: float,
+    speed: float,
+    coast_to: float,
+):
+    """:func:`road_load` of every point of a sweep at once (:mod:`vdyn.batch`): the vehicle's
+    swept values are arrays of shape (points, 1); the same equations, rows and notes."""
+    from vdyn.batch import BatchResult
+
     require(vehicle, "road-load", NEEDS)
     model = RoadLoadModel(vehicle)
     if coast_to >= speed:
@@ -232,80 +299,73 @@ def road_load(
         )
 
     def loads(v):
-        v = np.asarray(v, dtype=float)
         aero = model.aero(v, wind, wind_angle)
         rolling = model.rolling(v)
-        grade = np.full_like(v, model.grade_force())
+        grade = model.grade_force() + np.zeros_like(v)
         total = phys.road_load(rolling, aero["drag"], grade)
         return aero, rolling, grade, total, phys.road_load_power(total, v)
 
     v = np.asarray(speeds, dtype=float)
+    n = v.size
     aero, rolling, grade, total, power = loads(v)
     fr = model.rolling_coefficient(v)
-    rows = [
-        [
-            float(v[i]),
-            float(aero["air_speed"][i]),
-            float(aero["drag"][i]),
-            float(aero["lift"][i]),
-            float(aero["side"][i]),
-            float(rolling[i]),
-            float(grade[i]),
-            float(total[i]),
-            float(power[i]),
-            float(aero["pitch"][i]),
-            float(aero["yaw_moment"][i]),
-            float(aero["roll"][i]),
-            float(aero["yaw"][i]),
-            float(fr[i]),
-        ]
-        for i in range(v.size)
-    ]
 
-    notes: list[str] = []
+    def row(x) -> np.ndarray:
+        """A column over the rows: (rows,), or (points, rows) where a swept value enters."""
+        x = np.asarray(x, dtype=float)
+        return np.broadcast_to(x, np.broadcast_shapes(x.shape, (n,)))
+
+    columns = (v, aero["air_speed"], aero["drag"], aero["lift"], aero["side"], rolling, grade, total, power)
+    rows = [row(x) for x in columns] + [row(aero[k]) for k in ("pitch", "yaw_moment", "roll", "yaw")] + [row(fr)]
+
+    def one(x) -> np.ndarray:
+        """A value per point, shape (points,)."""
+        return np.broadcast_to(np.asarray(x, dtype=float), (points, 1)).ravel()
+
+    notes: list[tuple[object, str]] = []
     if model.absent:
-        notes.append(f"not in the spec, so none: {', '.join(model.absent)}")
-    a1, r1, g1, t1, p1 = loads([speed])
+        notes.append((True, f"not in the spec, so none: {', '.join(model.absent)}"))
+    a1, r1, g1, t1, p1 = loads(np.array([speed]))
     if model.weight is None:
-        time = distance = decel = None
-        notes.append("the coast-down needs the weight (mass.weight, or both axle loads); left empty")
+        time = distance = decel = np.full(points, np.nan)
+        notes.append((True, "the coast-down needs the weight (mass.weight, or both axle loads); left empty"))
     else:
-        time, distance = model.stop(speed, coast_to, wind=wind, wind_angle=wind_angle)
-        decel = float(t1[0]) / model.required_mass()
-    if time is not None and not math.isfinite(time):
-        why = (
-            "the road load vanishes at low speed (no rolling resistance)"
-            if model.f_o is None and model.grade >= 0
-            else "the road load is not positive all the way down (a tail wind or a downhill grade drives the car)"
-        )
+        with np.errstate(all="ignore"):
+            t, x = model.stops_by_chunk(points, [speed], coast_to, wind=wind, wind_angle=wind_angle)
+            time, distance = one(t), one(x)
+            decel = one(t1) / one(model.required_mass())
+        never = ~np.isfinite(time)
+        still = np.broadcast_to(np.asarray(model.grade) >= 0, (points, 1)).ravel() & (model.f_o is None)
+        start = f"the car never coasts down to {kph(coast_to):g} km/h from {kph(speed):g} km/h: "
+        end = "; coast-down time and distance left empty"
+        notes.append((never & still, start + "the road load vanishes at low speed (no rolling resistance)" + end))
         notes.append(
-            f"the car never coasts down to {kph(coast_to):g} km/h from {kph(speed):g} km/h: {why}; "
-            "coast-down time and distance left empty"
+            (
+                never & ~still,
+                start
+                + "the road load is not positive all the way down (a tail wind or a downhill grade drives the car)"
+                + end,
+            )
         )
     summary = [
-        (Column("speed", "speed"), speed),
-        (Column("air_speed", "speed"), float(a1["air_speed"][0])),
-        (Column("drag_force", "force"), float(a1["drag"][0])),
-        (Column("lift_force", "force"), float(a1["lift"][0])),
-        (Column("side_force", "force"), float(a1["side"][0])),
-        (Column("rolling_resistance", "force"), float(r1[0])),
-        (Column("grade_force", "force"), float(g1[0])),
-        (Column("road_load", "force"), float(t1[0])),
-        (Column("road_load_power", "power"), float(p1[0])),
-        (Column("drag_area", "area"), (model.cd or 0.0) * (model.area or 0.0)),
-        (Column("air_density", "density"), model.density),
-        (Column("coast_down_end_speed", "speed"), coast_to),
-        (Column("coast_down_time", "time"), finite_or_none(time)),
-        (Column("coast_down_distance", "distance"), finite_or_none(distance)),
+        (Column("speed", "speed"), one(speed)),
+        (Column("air_speed", "speed"), one(a1["air_speed"])),
+        (Column("drag_force", "force"), one(a1["drag"])),
+        (Column("lift_force", "force"), one(a1["lift"])),
+        (Column("side_force", "force"), one(a1["side"])),
+        (Column("rolling_resistance", "force"), one(r1)),
+        (Column("grade_force", "force"), one(g1)),
+        (Column("road_load", "force"), one(t1)),
+        (Column("road_load_power", "power"), one(p1)),
+        (Column("drag_area", "area"), one(_or_zero(model.cd) * _or_zero(model.area))),
+        (Column("air_density", "density"), one(model.density)),
+        (Column("coast_down_end_speed", "speed"), one(coast_to)),
+        (Column("coast_down_time", "time"), time),
+        (Column("coast_down_distance", "distance"), distance),
         (Column("coast_down_deceleration", "acceleration"), decel),
     ]
-    result = Result("road-load", vehicle.name, vehicle.source, summary, COLUMNS, rows, notes)
-    result.plot_data = {
-        "speed": v,
-        "drag": aero["drag"],
-        "rolling": rolling,
-        "grade": grade,
-        "total": total,
-        "power": power,
-    }
+    result = BatchResult("road-load", vehicle.name, vehicle.source, points, summary, COLUMNS, rows, n, notes)
+    if points == 1:
+        first = {"speed": v, "drag": rows[2], "rolling": rows[5], "grade": rows[6], "total": rows[7], "power": rows[8]}
+        result.plot_data = {k: np.asarray(x).reshape(-1, n)[0] for k, x in first.items()}
     return result

@@ -266,11 +266,11 @@ def stop_distance_closed(mass, constant_force, drag_factor, initial_speed, final
 
     Parameters
     ----------
-    mass : float
+    mass : float or array
         M (kg).
     constant_force : float or array
         F_0 (N).
-    drag_factor : float
+    drag_factor : float or array
         C (N/(m/s)²), ½ρC_D·A, still air.
     initial_speed, final_speed : float or array
         V_0 ≥ V_f ≥ 0 (m/s).
@@ -299,51 +299,61 @@ def stop_time_closed(mass, constant_force, drag_factor, initial_speed, final_spe
 
     Parameters
     ----------
-    mass : float
+    mass : float or array
         M (kg).
     constant_force : float or array
         F_0 (N).
-    drag_factor : float
-        C (N/(m/s)²).
+    drag_factor : float or array
+        C (N/(m/s)²), ≥ 0.
     initial_speed, final_speed : float or array
         V_0 ≥ V_f ≥ 0 (m/s).
     """
     f0 = np.asarray(constant_force, dtype=float)
     v0 = np.asarray(initial_speed, dtype=float)
     vf = np.asarray(final_speed, dtype=float)
-    c = drag_factor
+    c = np.asarray(drag_factor, dtype=float)
     low = f0 + c * vf**2
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        if c > 0:
-            pos = np.where(f0 > 0, f0, np.nan)
-            k = np.sqrt(c / pos)
-            t_pos = mass / np.sqrt(pos * c) * (np.arctan(v0 * k) - np.arctan(vf * k))
-            # tiny C: the series of the same expression, M·ΔV/F_0·(1 − k²(V_0² + V_0·V_f + V_f²)/3)
-            small = mass * (v0 - vf) / pos * (1 - (c / pos) * (v0**2 + v0 * vf + vf**2) / 3)
-            t_pos = np.where(v0 * k < 1e-6, small, t_pos)
-            t_zero = mass / c * (1 / vf - 1 / v0)
-            a = np.sqrt(np.where(f0 < 0, -f0, np.nan))
-            sc = np.sqrt(c)
-            t_neg = mass / (2 * a * sc) * np.log((sc * v0 - a) * (sc * vf + a) / ((sc * v0 + a) * (sc * vf - a)))
-            t = np.where(f0 > 0, t_pos, np.where(f0 == 0, t_zero, t_neg))
-        else:
-            t = mass * (v0 - vf) / f0
+        pos = np.where(f0 > 0, f0, np.nan)
+        k = np.sqrt(c / pos)
+        t_pos = mass / np.sqrt(pos * c) * (np.arctan(v0 * k) - np.arctan(vf * k))
+        # tiny C: the series of the same expression, M·ΔV/F_0·(1 − k²(V_0² + V_0·V_f + V_f²)/3)
+        small = mass * (v0 - vf) / pos * (1 - (c / pos) * (v0**2 + v0 * vf + vf**2) / 3)
+        t_pos = np.where(v0 * k < 1e-6, small, t_pos)
+        t_zero = mass / c * (1 / vf - 1 / v0)
+        a = np.sqrt(np.where(f0 < 0, -f0, np.nan))
+        sc = np.sqrt(c)
+        t_neg = mass / (2 * a * sc) * np.log((sc * v0 - a) * (sc * vf + a) / ((sc * v0 + a) * (sc * vf - a)))
+        t_drag = np.where(f0 > 0, t_pos, np.where(f0 == 0, t_zero, t_neg))
+        t = np.where(c > 0, t_drag, mass * (v0 - vf) / f0)  # C = 0: no drag
     return np.where(v0 <= vf, 0.0, np.where(low > 0, t, np.inf))
 
 
 _NODES, _WEIGHTS = np.polynomial.legendre.leggauss(16)
 
 
+def stop_nodes(initial_speed, final_speed=0.0, panels: int = 64):
+    """(speeds m/s, weights m/s) of the composite 16-point Gauss–Legendre rule on ``panels``
+    equal panels of [V_f, V_0] that :func:`stop_integrals` integrates with."""
+    edges = np.linspace(float(final_speed), float(initial_speed), panels + 1)
+    half = np.diff(edges) / 2
+    mid = (edges[:-1] + edges[1:]) / 2
+    return (mid[:, None] + half[:, None] * _NODES[None, :]).ravel(), (half[:, None] * _WEIGHTS[None, :]).ravel()
+
+
 def stop_integrals(mass, retarding_force, initial_speed, final_speed=0.0, panels: int = 64):
     """(time s, distance m) to slow from V_0 to V_f under a speed-dependent retarding force,
     t = ∫ M/F(V) dV and x = ∫ M·V/F(V) dV from V_f to V_0 (Newton, M·dV/dt = −F(V); the
     general form of Gillespie's eq. 3-10 integration), by composite 16-point Gauss–Legendre
-    quadrature on ``panels`` equal speed panels. Infinite where F(V) ≤ 0 somewhere in
-    [V_f, V_0] (the car settles at a speed it never drops below).
+    quadrature on ``panels`` equal speed panels (:func:`stop_nodes`). Infinite where F(V) ≤ 0
+    somewhere in [V_f, V_0] (the car settles at a speed it never drops below).
+
+    Several cars at once: ``retarding_force`` may return an array (cars, speeds) and ``mass``
+    be an array (cars, 1); the result is then a pair of arrays (cars,), else of floats.
 
     Parameters
     ----------
-    mass : float
+    mass : float or array
         M (kg).
     retarding_force : callable
         F(V) (N) for an array of speeds (m/s), positive against the motion.
@@ -353,18 +363,16 @@ def stop_integrals(mass, retarding_force, initial_speed, final_speed=0.0, panels
         Number of quadrature panels.
     """
     v0, vf = float(initial_speed), float(final_speed)
-    if v0 <= vf:
+    if v0 <= vf:  # nothing to slow down (for every car)
         return 0.0, 0.0
-    edges = np.linspace(vf, v0, panels + 1)
-    half = np.diff(edges) / 2
-    mid = (edges[:-1] + edges[1:]) / 2
-    v = (mid[:, None] + half[:, None] * _NODES[None, :]).ravel()
-    w = (half[:, None] * _WEIGHTS[None, :]).ravel()
+    v, w = stop_nodes(v0, vf, panels)
     f = np.asarray(retarding_force(v), dtype=float)
     ends = np.asarray(retarding_force(np.array([vf, v0])), dtype=float)
-    if np.any(f <= 0) or np.any(ends <= 0):  # a speed with no retarding force: never reached
-        return float("inf"), float("inf")
-    return float(np.sum(w * mass / f)), float(np.sum(w * mass * v / f))
+    never = np.any(f <= 0, axis=-1) | np.any(ends <= 0, axis=-1)  # a speed with no retarding force: never reached
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(never, np.inf, np.sum(w * mass / f, axis=-1))
+        x = np.where(never, np.inf, np.sum(w * mass * v / f, axis=-1))
+    return (float(t), float(x)) if t.ndim == 0 else (t, x)
 
 
 def deceleration_g(retarding_force, weight):
