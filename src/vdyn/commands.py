@@ -525,6 +525,12 @@ def _steering_torque():
     return steering_torque
 
 
+def _steering_torque_batch():
+    from vdyn.calculators.steering_torque import steering_torque_batch
+
+    return steering_torque_batch
+
+
 def _rollover():
     from vdyn.calculators.rollover import rollover
 
@@ -571,12 +577,13 @@ CALCULATORS["steering-torque"] = Calculator(
             "forces and load transfer.",
         ),
     },
-    cost=Cost(2.0, 0.01, "steer", 19),
+    cost=Cost(2.0, 0.01, "steer", 19, sweep_point=0.002),
     short_help="Steer-axis moments: kingpin inclination, caster, trail.",
     help="Moments about the front steer axes per steer angle: vertical loads through kingpin inclination and caster "
     "(Gillespie eq 8-1), side forces through mechanical and pneumatic trail (Gillespie ch. 8).",
     example='vdyn steering-torque car.toml --steer -30:30:10 --ay 0.3 --wheel-loads "3800,5200 N"',
     plot=True,
+    batch=_steering_torque_batch,
 )
 
 CALCULATORS["rollover"] = Calculator(

@@ -9,13 +9,13 @@ the car, positive in a left turn; it is one value for every row.
 
 from __future__ import annotations
 
-import math
+from typing import Any
 
 import numpy as np
 
-from vdyn.calculators.cornering import roll_notes
 from vdyn.calculators.needs import Need, known, require
 from vdyn.errors import InputError, OptionError, Problem
+from vdyn.physics import loads
 from vdyn.physics import steering as phys
 from vdyn.result import Column, Result
 from vdyn.units import from_display, in_g
@@ -69,16 +69,21 @@ NEEDS = (
 )
 
 
-def _wheel_loads(vehicle: Vehicle, wheel_loads, ay: float, notes: list[str]):
-    """(left, right) front wheel loads in N: the option's, else static W_f/2 each plus the
-    lateral transfer of the roll model at ``ay`` (the one ``understeer`` uses)."""
-    if wheel_loads is not None:
-        return float(wheel_loads[0]), float(wheel_loads[1])
-    wf = vehicle.front.static_load
-    assert wf is not None  # require() passed
-    if ay == 0.0:
-        return wf / 2, wf / 2
-    if vehicle.transfer_model is None:
+def _front_transfer(vehicle: Vehicle, ay: float, points: int, notes: list) -> np.ndarray:
+    """The front axle's per-wheel lateral load transfer (N) at ``|ay|``, shape (points, 1):
+    :meth:`Vehicle.lateral_transfer` with the model chosen per point (the roll model where the
+    body has a steady roll angle, else the front share); an input error where a point has
+    neither (the per-point path names it)."""
+    fa, ra = vehicle.front, vehicle.rear
+    roll_given = all(x is not None for x in (fa.roll_stiffness, ra.roll_stiffness, vehicle.h1, vehicle.weight))
+    gradient: Any = np.nan
+    if roll_given:
+        with np.errstate(all="ignore"):
+            gradient = loads.roll_gradient(vehicle.weight, vehicle.h1, fa.roll_stiffness, ra.roll_stiffness)
+    steady = np.broadcast_to(np.isfinite(gradient), (points, 1))
+    located = all(x is not None for x in (vehicle.cg_height, fa.track, ra.track))  # lateral_transfer_model's test
+    share = vehicle.lateral_transfer_front_share
+    if not located or share is None and not steady.all():
         raise InputError(
             vehicle.source,
             [
@@ -89,14 +94,29 @@ def _wheel_loads(vehicle: Vehicle, wheel_loads, ay: float, notes: list[str]):
                 )
             ],
         )
-    notes.extend(roll_notes(vehicle))
-    transfer = float(vehicle.lateral_transfer(abs(ay))[0])
-    if transfer > wf / 2:
-        notes.append("the inner front wheel lifts at --ay: its load is 0, the outer one carries the axle")
-        transfer = wf / 2
-    # a left turn (ay > 0) loads the right (outer) wheel
-    sign = 1.0 if ay > 0 else -1.0
-    return wf / 2 - sign * transfer, wf / 2 + sign * transfer
+    if roll_given:
+        notes.append((~steady, "roll stiffness is less than W·h1: the body has no steady roll angle"))
+    a = abs(ay)
+    out = np.zeros((points, 1))
+    with np.errstate(all="ignore"):
+        if roll_given and steady.any():
+            roll, _ = loads.lateral_transfer_roll(
+                a,
+                fa.static_load,
+                ra.static_load,
+                fa.track,
+                ra.track,
+                fa.roll_center_height,
+                ra.roll_center_height,
+                np.where(steady, gradient, 0.0),
+                fa.roll_stiffness,
+                ra.roll_stiffness,
+            )
+            out = np.where(steady, roll, out)
+        if share is not None and not steady.all():
+            by_share, _ = loads.lateral_transfer_share(a, vehicle.weight, vehicle.cg_height, fa.track, ra.track, share)
+            out = np.where(steady, out, by_share)
+    return out
 
 
 def steering_torque(
@@ -106,64 +126,107 @@ def steering_torque(
     wheel_loads: list[float] | None = None,
     ay: float | None = None,
 ) -> Result:
+    """Moments about the front steer axes per steer angle (Gillespie ch. 8, eq 8-1).
+
+    The one-off run is the sweep's array form (:func:`steering_torque_batch`) at one point: one
+    implementation, so a sweep and a single run cannot disagree."""
+    return steering_torque_batch(vehicle, 1, steer=steer, wheel_loads=wheel_loads, ay=ay).result(0)
+
+
+def steering_torque_batch(
+    vehicle: Vehicle,
+    points: int,
+    *,
+    steer: list[float] | None = None,
+    wheel_loads: list[float] | None = None,
+    ay: float | None = None,
+):
+    """:func:`steering_torque` of every point of a sweep at once (:mod:`vdyn.batch`): the
+    vehicle's swept values are arrays of shape (points, 1); the same equations, rows and notes."""
+    from vdyn.batch import BatchResult
+
     if wheel_loads is not None and len(wheel_loads) != 2:
         raise OptionError("wheel-loads", f"not two loads (given {len(wheel_loads)} values, expected LEFT,RIGHT)")
     ay = float(ay or 0.0)
     require(vehicle, "steering-torque", NEEDS, wheel_loads=wheel_loads, ay=ay)
     g = vehicle.steering_geometry
     lam, d, nu = known(g.kingpin_inclination), known(g.kingpin_offset), known(g.caster)
-    notes: list[str] = []
-    left, right = _wheel_loads(vehicle, wheel_loads, ay, notes)
+    notes: list[tuple[object, object]] = []
 
-    trail = vehicle.steering_geometry.mechanical_trail
-    pneumatic = vehicle.front.tire.pneumatic_trail or 0.0
+    def one(x) -> np.ndarray:
+        """A value per point, shape (points, 1)."""
+        return np.broadcast_to(np.asarray(x, dtype=float), (points, 1))
+
+    # wheel loads (left, right), N: the option's, else static W_f/2 each plus the lateral
+    # transfer of the roll model at ay (the one understeer uses); a left turn loads the right wheel
+    if wheel_loads is not None:
+        left: Any = float(wheel_loads[0])
+        right: Any = float(wheel_loads[1])
+    else:
+        half = known(vehicle.front.static_load) / 2
+        left = right = half
+        if ay != 0.0:
+            transfer = _front_transfer(vehicle, ay, points, notes)
+            lifts = transfer > half
+            notes.append((lifts, "the inner front wheel lifts at --ay: its load is 0, the outer one carries the axle"))
+            transfer = np.where(lifts, half, transfer)
+            sign = 1.0 if ay > 0 else -1.0
+            left, right = half - sign * transfer, half + sign * transfer
+
+    trail = g.mechanical_trail
+    pneumatic = vehicle.front.tire.pneumatic_trail
+    pneumatic = 0.0 if pneumatic is None else pneumatic
     lateral = (left + right) * in_g(ay)  # both front tyres: F_y/F_z = a_y/g in a steady turn
     if ay != 0.0 and trail is None:
-        hint = ""
+        start = "steering.mechanical_trail not given: the side forces' moment uses none"
         radius = vehicle.front.tire.rolling_radius
-        if radius is not None and nu:
-            hint = (
-                f" (with the steer axis through the wheel centre it would be r·tan ν = {radius * math.tan(nu):.4g} m)"
-            )
-        notes.append(f"steering.mechanical_trail not given: the side forces' moment uses none{hint}")
-    if ay != 0.0 and not pneumatic:
-        notes.append("tires.pneumatic_trail not given: no aligning torque")
-    trail = trail or 0.0
+        if radius is None:
+            notes.append((True, start))
+        else:
+
+            def hint(trail_at_centre: float) -> str:
+                return (
+                    start
+                    + f" (with the steer axis through the wheel centre it would be r·tan ν = {trail_at_centre:.4g} m)"
+                )
+
+            hinted = one(nu).ravel() != 0
+            hints = (radius * np.tan(one(nu))).ravel()
+            distinct = list(dict.fromkeys(hints[hinted].tolist()))
+            notes.append((~hinted, start))
+            notes.append((hinted, hint(distinct[0]) if len(distinct) == 1 else [hint(h) for h in hints.tolist()]))
+    if ay != 0.0:
+        notes.append((one(pneumatic).ravel() == 0, "tires.pneumatic_trail not given: no aligning torque"))
+    trail = 0.0 if trail is None else trail
 
     delta = np.asarray(steer if steer is not None else DEFAULT_STEER, dtype=float)
+    n = delta.size
     il = phys.inclination_moment(left, d, lam, delta)
     ir = phys.inclination_moment(right, d, lam, delta)
     cl = phys.caster_moment(left, d, nu, delta, "left")
     cr = phys.caster_moment(right, d, nu, delta, "right")
-    m_lat = float(phys.lateral_force_moment(lateral, trail))
-    m_al = float(phys.aligning_moment(lateral, pneumatic))
+    m_lat = phys.lateral_force_moment(lateral, trail)
+    m_al = phys.aligning_moment(lateral, pneumatic)
     m_v = il + ir + cl + cr
-    rows = [
-        [
-            float(delta[i]),
-            float(il[i]),
-            float(ir[i]),
-            float(il[i] + ir[i]),
-            float(cl[i]),
-            float(cr[i]),
-            float(cl[i] + cr[i]),
-            float(m_v[i]),
-            m_lat,
-            m_al,
-            float(m_v[i]) + m_lat + m_al,
-        ]
-        for i in range(delta.size)
-    ]
+
+    def row(x) -> np.ndarray:
+        """A column over the rows: (rows,), or (points, rows) where a swept value enters."""
+        x = np.asarray(x, dtype=float)
+        return np.broadcast_to(x, np.broadcast_shapes(x.shape, (n,)))
+
+    rows = [delta, il, ir, il + ir, cl, cr, cl + cr, m_v, m_lat, m_al, m_v + m_lat + m_al]
     summary = [
-        (Column("left_wheel_load", "force"), left),
-        (Column("right_wheel_load", "force"), right),
-        (Column("lateral_acceleration", "acceleration"), ay),
-        (Column("front_lateral_force", "force"), lateral),
+        (Column("left_wheel_load", "force"), one(left).ravel()),
+        (Column("right_wheel_load", "force"), one(right).ravel()),
+        (Column("lateral_acceleration", "acceleration"), one(ay).ravel()),
+        (Column("front_lateral_force", "force"), one(lateral).ravel()),
         # -dM_V/dδ at δ = 0, per radian: (F_zl + F_zr)·d·sin λ (+ = centring)
-        (Column("centring_stiffness", "roll_stiffness"), (left + right) * d * math.sin(lam)),
+        (Column("centring_stiffness", "roll_stiffness"), one((left + right) * d * np.sin(lam)).ravel()),
         (
             Column("moment_at_zero_steer", "torque"),
-            float(phys.vertical_force_moment(left, right, d, lam, nu, 0.0)) + m_lat + m_al,
+            one(phys.vertical_force_moment(left, right, d, lam, nu, 0.0) + m_lat + m_al).ravel(),
         ),
     ]
-    return Result("steering-torque", vehicle.name, vehicle.source, summary, COLUMNS, rows, notes)
+    return BatchResult(
+        "steering-torque", vehicle.name, vehicle.source, points, summary, COLUMNS, [row(r) for r in rows], n, notes
+    )
