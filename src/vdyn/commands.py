@@ -816,6 +816,12 @@ def _stopping():
     return stopping
 
 
+def _stopping_batch():
+    from vdyn.calculators.stopping import stopping_batch
+
+    return stopping_batch
+
+
 CALCULATORS["road-load"] = Calculator(
     _road_load,
     options={
@@ -907,9 +913,10 @@ CALCULATORS["stopping"] = Calculator(
         ),
         "mu": replace(MU, help="Road peak friction of the lockup cap, 0.01 to 3; overrides road.mu."),
     },
-    cost=Cost(2.0, 1.0, "speeds", 10),
+    cost=Cost(2.0, 1.0, "speeds", 10, sweep_point=0.002),
     short_help="Stopping distance and time, with and without drag; brake energy and power.",
     help="Stops under a constant brake force from --decel, --pressure or --pedal-force, with drag, rolling "
     "resistance and grade (Gillespie ch. 3, eq. 3-10); brake energy and power per axle.",
     example="vdyn stopping vehicles/rrl-lr314-saloon.toml --decel 0.25 --speeds 20:120:20",
+    batch=_stopping_batch,
 )
