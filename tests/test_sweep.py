@@ -17,6 +17,9 @@ RWD = str(VEHICLES / "gillespie-rwd-sedan.toml")
 BRAKE = str(VEHICLES / "gillespie-brake-example.toml")
 SAAB = str(VEHICLES / "saab-9-3.toml")
 TME = str(VEHICLES / "tme102-problem3.toml")
+SALOON = str(VEHICLES / "rrl-lr314-saloon.toml")
+TRUCK = str(VEHICLES / "gillespie-heavy-truck.toml")
+KINGPIN = ("--set", "steering.kingpin_inclination=0.17", "--set", "steering.kingpin_offset=0.025")
 
 
 def _no_batch(monkeypatch, command: str) -> None:
@@ -103,6 +106,83 @@ CASES = {
         *("--set", "geometry.front_track=1.5", "--set", "tires.camber_stiffness=800"),
         *("--sweep", "suspension.rear_roll_stiffness=1000:60000:10000", "--sweep", "steering.stiffness=200:5000:1200"),
     ),
+    "road-load, coast-down integrated (speed-dependent f_r), a unit": (
+        "road-load",
+        TRUCK,
+        *("--sweep", "aero.drag_coefficient=0.3:0.9:0.2", "--sweep", "mass.weight=20000:80000:20000 lbf"),
+    ),
+    "road-load, never coasts down at some points (tail wind)": (
+        "road-load",
+        SALOON,
+        *("--wind=-30", "--sweep", "aero.rolling_resistance_coefficient=0.0001:0.005:0.0007"),
+    ),
+    "road-load, cross wind, lift and density": (
+        "road-load",
+        SALOON,
+        *("--wind", "30", "--wind-angle", "60", "--set", "aero.side_force_coefficient=2", "--speeds", "0:300:25"),
+        *("--sweep", "aero.lift_coefficient=-0.5:0.5:0.25", "--sweep", "aero.air_density=1:1.3:0.1"),
+    ),
+    "road-load, no weight: no coast-down": (
+        "road-load",
+        str(VEHICLES / "gillespie-drag-example.toml"),
+        *("--sweep", "aero.drag_coefficient=0.3:0.7:0.1", "--sweep", "aero.frontal_area=1.5:2.5:0.5"),
+    ),
+    "stopping, a lockup note per point": (
+        "stopping",
+        BRAKE,
+        *("--pressure", "500psi", "--sweep", "road.mu=0.1:1.2:0.1", "--sweep", "mass.cg_height=0.3:0.7:0.2"),
+    ),
+    "stopping, valve share per point": (
+        "stopping",
+        BRAKE,
+        *("--decel", "0.5", "--sweep", "brakes.proportioning.knee_pressure=1000000:3000000:500000"),
+        *("--sweep", "mass.cg_height=10:30:10 in"),
+    ),
+    "stopping, empty rows down a grade": (
+        "stopping",
+        SALOON,
+        *("--decel", "0.05", "--set", "road.grade=-0.1", "--speeds", "10:200:10"),
+        *("--sweep", "mass.front_axle_load=3000:9000:1000"),
+    ),
+    "stopping, closed forms and integrals mixed": (
+        "stopping",
+        TRUCK,
+        *("--decel", "0.3", "--sweep", "aero.rolling_resistance_linear_coefficient=0:0.01:0.0025"),
+        *("--sweep", "mass.weight=100000:300000:100000"),
+    ),
+    "stopping, pedal force": (
+        "stopping",
+        BRAKE,
+        *(
+            "--pedal-force",
+            "300",
+            "--set",
+            "brakes.master_cylinder_diameter=0.02",
+            "--sweep",
+            "brakes.pedal_ratio=2:6:1",
+        ),
+        *("--sweep", "brakes.booster_gain=1:3:1"),
+    ),
+    "steering-torque, transfer model and notes per point": (
+        "steering-torque",
+        SALOON,
+        *KINGPIN,
+        *("--set", "steering.caster=0.1", "--set", "suspension.rear_roll_stiffness=100"),
+        *("--set", "suspension.lateral_transfer_front_share=0.6", "--ay", "0.5"),
+        *("--sweep", "suspension.front_roll_stiffness=100:20000:2000", "--sweep", "mass.cg_height=0.3:0.9:0.3"),
+    ),
+    "steering-torque, trail hints per point": (
+        "steering-torque",
+        SALOON,
+        *KINGPIN,
+        *("--ay", "-0.3", "--sweep", "steering.caster=0:0.2:0.05", "--sweep", "tires.rolling_radius=0.25:0.35:0.05"),
+    ),
+    "steering-torque, given wheel loads": (
+        "steering-torque",
+        SALOON,
+        *("--set", "steering.caster=0.1", "--wheel-loads", "3000,4000", "--steer", "-90:90:15"),
+        *("--sweep", "steering.kingpin_offset=-0.02:0.04:0.01", "--sweep", "steering.kingpin_inclination=0:0.3:0.1"),
+    ),
     "understeer, load-dependent tyres (point by point)": (
         "understeer",
         str(VEHICLES / "bma4723-course-car.toml"),
@@ -119,6 +199,19 @@ def test_array_path_writes_what_the_per_point_path_writes(monkeypatch, case, fmt
     batch, points, every = three_ways(monkeypatch, *CASES[case], "-f", fmt, "--units", units)
     assert batch[0] == 0 and batch[1]
     assert batch == points == every
+
+
+@pytest.mark.parametrize("case", [c for c in CASES if CASES[c][0] in ("road-load", "stopping", "steering-torque")])
+def test_road_load_stopping_and_steering_torque_sweeps_run_as_arrays(monkeypatch, case):
+    def forbidden():
+        raise AssertionError("the per-point calculator ran")
+
+    command = CASES[case][0]
+    monkeypatch.setitem(
+        commands.CALCULATORS, command, dataclasses.replace(commands.CALCULATORS[command], load=forbidden)
+    )
+    code, out, _, _ = cli(*CASES[case], "-f", "csv")
+    assert code == 0 and out.count("\n") > 10
 
 
 def test_notes_once_and_empty_cells_as_today(monkeypatch):
