@@ -132,6 +132,33 @@ def test_closed_forms_without_constant_force_and_downhill():
     assert x == pytest.approx(float(phys.stop_distance_closed(m, -50.0, c, 30.0, 12.0)), rel=1e-7)
 
 
+def test_stop_integrals_and_closed_forms_of_several_cars_at_once():
+    """The array forms (a sweep's cars as rows) give each car's own stop, bit for bit."""
+    m = np.array([[900.0], [1500.0], [4000.0]])
+    f0 = np.array([[150.0], [0.0], [-40.0]])
+    c = np.array([[0.4], [0.0], [0.9]])
+    v0, vf = np.array([30.0, 12.0]), 5.0
+    t, x = phys.stop_time_closed(m, f0, c, v0, vf), phys.stop_distance_closed(m, f0, c, v0, vf)
+    assert t.shape == x.shape == (3, 2)
+    for i in range(3):
+        mi, fi, ci = float(m[i, 0]), float(f0[i, 0]), float(c[i, 0])
+        assert t[i].tolist() == phys.stop_time_closed(mi, fi, ci, v0, vf).tolist()
+        assert x[i].tolist() == phys.stop_distance_closed(mi, fi, ci, v0, vf).tolist()
+    # C = 0 with F_0 = 0: no force at all, never slows; F_0 = 150 N with drag: 30 -> 5 m/s
+    assert math.isinf(t[1, 0]) and t[0, 0] == pytest.approx(
+        900 / math.sqrt(150 * 0.4) * (math.atan(30 * math.sqrt(0.4 / 150)) - math.atan(5 * math.sqrt(0.4 / 150)))
+    )
+    force = lambda v: f0 + 0.01 * v + c * v**2  # noqa: E731
+    tq, xq = phys.stop_integrals(m, force, 30.0, vf)
+    assert tq.shape == xq.shape == (3,)
+    for i in range(3):
+        fi, ci = float(f0[i, 0]), float(c[i, 0])
+        one = phys.stop_integrals(float(m[i, 0]), lambda v, fi=fi, ci=ci: fi + 0.01 * v + ci * v**2, 30.0, vf)
+        assert (float(tq[i]), float(xq[i])) == one
+    assert math.isinf(tq[2])  # -40 N + 0.05 N + 22.5 N at 5 m/s: driven, never gets there
+    assert tq[0] == pytest.approx(float(phys.stop_time_closed(900.0, 150.0, 0.4, 30.0, vf)), rel=2e-3)
+
+
 # -- invariants --------------------------------------------------------------------------------
 AERO = {
     "mass": {"weight": '"1500 kg"'},

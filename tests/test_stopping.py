@@ -215,3 +215,25 @@ def test_cli_stopping_csv_and_json():
     s = json.loads(out)["summary"]
     assert s["initial_speed_mph"] == pytest.approx(60)
     assert "stopping_distance_ft" in s and "mean_brake_power_hp" in s
+
+
+def test_batch_helpers_match_the_scalar_forms_row_by_row():
+    """first_roots and interp_rows (each point its own breakpoints) against
+    first_root_piecewise_linear and numpy.interp on each row."""
+    import numpy as np
+
+    from vdyn.calculators.stopping import first_roots, interp_rows
+    from vdyn.physics.braking import first_root_piecewise_linear
+
+    xs = np.array([[0.0, 2e6, 1e12], [0.0, 1e6, 1e12], [0.0, 3e6, 1e12], [0.0, 2e6, 1e12]])
+    ys = np.array([[500.0, 100.0, -1e6], [-1.0, -2.0, -3.0], [10.0, 20.0, 30.0], [400.0, -400.0, -1e9]])
+    roots = first_roots(xs, ys)
+    for i in range(4):
+        expected = first_root_piecewise_linear(xs[i], ys[i])
+        assert math.isnan(roots[i]) if expected is None else roots[i] == expected, i
+    assert roots[3] == 1e6 and roots[1] == 0.0  # halfway down the first segment; locked at once
+    fp = np.array([[0.0, 5000.0, 2e10]] * 4)
+    x = np.array([2500.0, 0.0, 5000.0, 1e9])
+    got = interp_rows(x, fp, xs)
+    assert got.tolist() == [float(np.interp(x[i], fp[i], xs[i])) for i in range(4)]
+    assert got[0] == 1e6  # half of the first segment's 2 MPa
