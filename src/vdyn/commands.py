@@ -577,7 +577,7 @@ CALCULATORS["steering-torque"] = Calculator(
             "forces and load transfer.",
         ),
     },
-    cost=Cost(2.0, 0.01, "steer", 19, sweep_point=0.002),
+    cost=Cost(2.0, 0.01, "steer", 19, sweep_point=0.006),
     short_help="Steer-axis moments: kingpin inclination, caster, trail.",
     help="Moments about the front steer axes per steer angle: vertical loads through kingpin inclination and caster "
     "(Gillespie eq 8-1), side forces through mechanical and pneumatic trail (Gillespie ch. 8).",
@@ -863,7 +863,7 @@ CALCULATORS["road-load"] = Calculator(
             help="End speed of the coast-down, below --speed.",
         ),
     },
-    cost=Cost(2.0, 0.01, "speeds", 21, sweep_point=0.002),
+    cost=Cost(2.0, 0.01, "speeds", 21, sweep_point=0.005),
     short_help="Aero forces in a wind, rolling resistance, grade, road load, coast-down.",
     help="Road loads per speed: drag, lift, side force and moments in a wind, rolling resistance, grade, "
     "road-load power; coast-down from --speed (Gillespie ch. 4, eq. 3-10).",
@@ -913,7 +913,7 @@ CALCULATORS["stopping"] = Calculator(
         ),
         "mu": replace(MU, help="Road peak friction of the lockup cap, 0.01 to 3; overrides road.mu."),
     },
-    cost=Cost(2.0, 1.0, "speeds", 10, sweep_point=0.002),
+    cost=Cost(2.0, 1.0, "speeds", 10, sweep_point=0.06),  # speed-dependent f_r: integrated per point
     short_help="Stopping distance and time, with and without drag; brake energy and power.",
     help="Stops under a constant brake force from --decel, --pressure or --pedal-force, with drag, rolling "
     "resistance and grade (Gillespie ch. 3, eq. 3-10); brake energy and power per axle.",

@@ -192,9 +192,11 @@ def steering_torque_batch(
 
             hinted = one(nu).ravel() != 0
             hints = (radius * np.tan(one(nu))).ravel()
-            distinct = list(dict.fromkeys(hints[hinted].tolist()))
+            distinct = {h: hint(h) for h in dict.fromkeys(hints.tolist())}  # each formatted once
             notes.append((~hinted, start))
-            notes.append((hinted, hint(distinct[0]) if len(distinct) == 1 else [hint(h) for h in hints.tolist()]))
+            notes.append(
+                (hinted, next(iter(distinct.values())) if len(distinct) == 1 else [distinct[h] for h in hints.tolist()])
+            )
     if ay != 0.0:
         notes.append((one(pneumatic).ravel() == 0, "tires.pneumatic_trail not given: no aligning torque"))
     trail = 0.0 if trail is None else trail

@@ -217,8 +217,9 @@ def stopping_batch(
     def texts(template, *values) -> object:
         """One note text per point from per-point values (one text where they are all the same)."""
         columns = [one(x).ravel().tolist() for x in values]
-        out = [template(*row) for row in zip(*columns, strict=True)]
-        return out[0] if len(set(out)) == 1 else out
+        made: dict[tuple, str] = {}  # each distinct value formatted once
+        out = [made[row] if row in made else made.setdefault(row, template(*row)) for row in zip(*columns, strict=True)]
+        return out[0] if len(made) == 1 else out
 
     if decel is None:  # the brake system and its first lockup need the axle loads
         mu = vehicle.road_mu if mu is None else mu
