@@ -324,3 +324,14 @@ def test_work_budget_counts_sweep_points_on_the_array_path():
     huge = commands.parse_options("brake-efficiency", {"pressures": "0:100000:10"})
     with pytest.raises(commands.OptionError, match="too much work"):
         commands.check_work("brake-efficiency", huge, 90_001, batch=True)
+
+
+def test_work_budget_of_road_load_stopping_and_steering_torque_sweeps():
+    """90 001 points of road-load and steering-torque at their default rows are within the
+    budget; stopping is priced for its integrated stops (speed-dependent rolling resistance)."""
+    for command in ("road-load", "steering-torque"):
+        commands.check_work(command, commands.parse_options(command, {}), 90_001, batch=True)
+    stopping = commands.parse_options("stopping", {"decel": "0.3"})
+    commands.check_work("stopping", stopping, 45_001, batch=True)
+    with pytest.raises(commands.OptionError, match="too much work: stopping 90001 runs × 10 points is about 54 s"):
+        commands.check_work("stopping", stopping, 90_001, batch=True)
