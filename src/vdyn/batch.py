@@ -73,11 +73,7 @@ class BatchResult:
                 if text[p] not in seen:
                     seen.add(text[p])
                     first.append((p, i, text[p]))
-        out: list[str] = []
-        for _, _, text in sorted(first):
-            if text not in out:
-                out.append(text)
-        return out
+        return list(dict.fromkeys(text for *_, text in sorted(first)))  # each once, in order
 
     def result(self, point: int = 0) -> Result:
         """One point as the :class:`~vdyn.result.Result` of a one-off run: numbers as floats
