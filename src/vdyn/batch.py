@@ -415,7 +415,7 @@ def _dumps(text: str) -> str:
 
 def json_chunks(r: BatchResult, units: str):
     """UTF-8 bytes per chunk of points: the lines of :func:`vdyn.render.write_json`."""
-    per = max(1, CHUNK // max(r.nrows, 1))
+    per = max(1, CHUNK // max(4 * r.nrows, 1))  # a JSON line is about 4 CSV lines of bytes
     context = [(c, _per_point(v, r.points)) for c, v in r.context]
     summary = [(c, _per_point(v, r.points)) for c, v in r.summary]
     head = (
