@@ -8,7 +8,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from conftest import G0, IN, LBF, VEHICLES, cli
@@ -134,6 +134,7 @@ cars = st.tuples(
 
 @settings(max_examples=40, deadline=None)
 @given(cars)
+@example((10_000.0, 10_000.0, 300.0, 1.0, 1.0, 1.0))  # degenerate: alpha = gamma, beta = 0
 def test_mirrored_car_same_frequencies(car):
     """Front and rear swapped with a mirrored geometry (a↔b, K_f↔K_r): same frequencies,
     centres mirrored about the CG."""
@@ -143,6 +144,10 @@ def test_mirrored_car_same_frequencies(car):
     two = phys.bounce_pitch_modes(kr, kf, m, inertia, b, a)
     assert two["bounce_frequency"] == pytest.approx(one["bounce_frequency"], rel=1e-9)
     assert two["pitch_frequency"] == pytest.approx(one["pitch_frequency"], rel=1e-9)
+    if math.isnan(one["pitch_center"]):  # alpha = gamma and beta = 0: one double frequency, no centre
+        assert one["bounce_frequency"] == pytest.approx(one["pitch_frequency"], rel=1e-9)
+        assert math.isnan(two["pitch_center"]) and math.isnan(two["bounce_center"])
+        return
     assert two["pitch_center"] == pytest.approx(-one["pitch_center"], rel=1e-6, abs=1e-9)
     if math.isfinite(one["bounce_center"]):
         assert two["bounce_center"] == pytest.approx(-one["bounce_center"], rel=1e-6)
