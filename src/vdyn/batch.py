@@ -73,11 +73,7 @@ class BatchResult:
                 if text[p] not in seen:
                     seen.add(text[p])
                     first.append((p, i, text[p]))
-        out: list[str] = []
-        for _, _, text in sorted(first):
-            if text not in out:
-                out.append(text)
-        return out
+        return list(dict.fromkeys(text for *_, text in sorted(first)))  # each once, in order
 
     def result(self, point: int = 0) -> Result:
         """One point as the :class:`~vdyn.result.Result` of a one-off run: numbers as floats
@@ -419,7 +415,7 @@ def _dumps(text: str) -> str:
 
 def json_chunks(r: BatchResult, units: str):
     """UTF-8 bytes per chunk of points: the lines of :func:`vdyn.render.write_json`."""
-    per = max(1, CHUNK // max(r.nrows, 1))
+    per = max(1, CHUNK // max(4 * r.nrows, 1))  # a JSON line is about 4 CSV lines of bytes
     context = [(c, _per_point(v, r.points)) for c, v in r.context]
     summary = [(c, _per_point(v, r.points)) for c, v in r.summary]
     head = (

@@ -525,6 +525,12 @@ def _steering_torque():
     return steering_torque
 
 
+def _steering_torque_batch():
+    from vdyn.calculators.steering_torque import steering_torque_batch
+
+    return steering_torque_batch
+
+
 def _rollover():
     from vdyn.calculators.rollover import rollover
 
@@ -571,12 +577,13 @@ CALCULATORS["steering-torque"] = Calculator(
             "forces and load transfer.",
         ),
     },
-    cost=Cost(2.0, 0.01, "steer", 19),
+    cost=Cost(2.0, 0.01, "steer", 19, sweep_point=0.006),
     short_help="Steer-axis moments: kingpin inclination, caster, trail.",
     help="Moments about the front steer axes per steer angle: vertical loads through kingpin inclination and caster "
     "(Gillespie eq 8-1), side forces through mechanical and pneumatic trail (Gillespie ch. 8).",
     example='vdyn steering-torque car.toml --steer -30:30:10 --ay 0.3 --wheel-loads "3800,5200 N"',
     plot=True,
+    batch=_steering_torque_batch,
 )
 
 CALCULATORS["rollover"] = Calculator(
@@ -797,10 +804,22 @@ def _road_load():
     return road_load
 
 
+def _road_load_batch():
+    from vdyn.calculators.road_load import road_load_batch
+
+    return road_load_batch
+
+
 def _stopping():
     from vdyn.calculators.stopping import stopping
 
     return stopping
+
+
+def _stopping_batch():
+    from vdyn.calculators.stopping import stopping_batch
+
+    return stopping_batch
 
 
 CALCULATORS["road-load"] = Calculator(
@@ -844,12 +863,13 @@ CALCULATORS["road-load"] = Calculator(
             help="End speed of the coast-down, below --speed.",
         ),
     },
-    cost=Cost(2.0, 0.01, "speeds", 21),
+    cost=Cost(2.0, 0.01, "speeds", 21, sweep_point=0.005),
     short_help="Aero forces in a wind, rolling resistance, grade, road load, coast-down.",
     help="Road loads per speed: drag, lift, side force and moments in a wind, rolling resistance, grade, "
     "road-load power; coast-down from --speed (Gillespie ch. 4, eq. 3-10).",
     example="vdyn road-load vehicles/gillespie-heavy-truck.toml --speed 67mph --units us",
     plot=True,
+    batch=_road_load_batch,
 )
 
 CALCULATORS["stopping"] = Calculator(
@@ -893,9 +913,10 @@ CALCULATORS["stopping"] = Calculator(
         ),
         "mu": replace(MU, help="Road peak friction of the lockup cap, 0.01 to 3; overrides road.mu."),
     },
-    cost=Cost(2.0, 1.0, "speeds", 10),
+    cost=Cost(2.0, 1.0, "speeds", 10, sweep_point=0.06),  # speed-dependent f_r: integrated per point
     short_help="Stopping distance and time, with and without drag; brake energy and power.",
     help="Stops under a constant brake force from --decel, --pressure or --pedal-force, with drag, rolling "
     "resistance and grade (Gillespie ch. 3, eq. 3-10); brake energy and power per axle.",
     example="vdyn stopping vehicles/rrl-lr314-saloon.toml --decel 0.25 --speeds 20:120:20",
+    batch=_stopping_batch,
 )
