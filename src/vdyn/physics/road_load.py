@@ -24,6 +24,8 @@ is a wind from the right):
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 #: Sea-level standard air (Gillespie ch. 4 "Air Density"): 1.225 kg/m³ at 101.325 kPa and 15 °C.
@@ -329,7 +331,11 @@ def stop_time_closed(mass, constant_force, drag_factor, initial_speed, final_spe
     return np.where(v0 <= vf, 0.0, np.where(low > 0, t, np.inf))
 
 
-_NODES, _WEIGHTS = np.polynomial.legendre.leggauss(16)
+@functools.cache
+def _gauss_legendre(order: int = 16):
+    """Nodes and weights of the ``order``-point Gauss–Legendre rule on [−1, 1] (built on first
+    use: ``numpy.polynomial`` costs ~6 ms to import)."""
+    return np.polynomial.legendre.leggauss(order)
 
 
 def stop_nodes(initial_speed, final_speed=0.0, panels: int = 64):
@@ -338,7 +344,8 @@ def stop_nodes(initial_speed, final_speed=0.0, panels: int = 64):
     edges = np.linspace(float(final_speed), float(initial_speed), panels + 1)
     half = np.diff(edges) / 2
     mid = (edges[:-1] + edges[1:]) / 2
-    return (mid[:, None] + half[:, None] * _NODES[None, :]).ravel(), (half[:, None] * _WEIGHTS[None, :]).ravel()
+    nodes, weights = _gauss_legendre()
+    return (mid[:, None] + half[:, None] * nodes[None, :]).ravel(), (half[:, None] * weights[None, :]).ravel()
 
 
 def stop_integrals(mass, retarding_force, initial_speed, final_speed=0.0, panels: int = 64):
