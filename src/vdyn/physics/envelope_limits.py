@@ -12,21 +12,23 @@ from vdyn.physics.solve import first_failure
 
 SCAN = 12  # coarse cornering levels per deceleration
 ROUNDS, REFINE = 3, 10  # bracket refinement: about 2e-5 g
+SUMMARY_ROUNDS = 2  # for the summary's sub-grid crossings: about 2e-4 g in n, ~1e-4 g in deceleration
 
 
-def max_cornering(car: Car, decels_g, radius: float):
+def max_cornering(car: Car, decels_g, radius: float, rounds: int = ROUNDS):
     """Largest feasible n for each deceleration (in g), the failure just above it, and the state there.
 
     A coarse scan of cornering levels, then rounds that rescan each bracket. Every state
     starts from δ = β = 0 (warm starts from the state below were tried: near the limit they
     stall the iteration on the wrong side of the fold, and were slower). A state's answer
     does not depend on the batch it is solved in, so the states at the ends of the last
-    brackets are taken from the rounds that solved them.
+    brackets are taken from the rounds that solved them. ``rounds`` of refinement: each
+    narrows the bracket ``REFINE + 1``-fold.
     """
-    return _solve_together(car, radius, [_cornering_search(np.asarray(decels_g, dtype=float))])[0]
+    return _solve_together(car, radius, [_cornering_search(np.asarray(decels_g, dtype=float), rounds)])[0]
 
 
-def _cornering_search(m):
+def _cornering_search(m, rounds: int = ROUNDS):
     """:func:`max_cornering` as a search that yields the (m, n) batches it needs solved and
     is sent their states (see :func:`_solve_together`); returns (n, why, state, controllable)."""
     rows = np.arange(m.size)
@@ -42,7 +44,7 @@ def _cornering_search(m):
     lo = grid[k]
     hi = np.where(first_bad <= SCAN, grid[np.clip(first_bad, 0, SCAN)], top)
     t = np.linspace(0.0, 1.0, REFINE + 2)[1:-1]
-    for _ in range(ROUNDS):
+    for _ in range(rounds):
         inner = lo[:, None] + (hi - lo)[:, None] * t[None, :]
         good = feasible(store.add((yield (m[:, None], inner))))
         j = np.where(good.all(axis=1), REFINE, np.argmin(good, axis=1))
@@ -284,7 +286,7 @@ def _summary(car: Car, radius: float, m_max: float, decels, n_max, why, rest):
         points = [np.linspace(float(grid[i]), hi, REFINE_POINTS) for _, i, hi in brackets]
         # the ends that are grid points are solved already
         inside = [pts[1:] if i + 1 >= grid.size else pts[1:-1] for (_, i, _), pts in zip(brackets, points, strict=True)]
-        n_sub, why_sub = max_cornering(car, np.concatenate(inside), radius)[:2]
+        n_sub, why_sub = max_cornering(car, np.concatenate(inside), radius, SUMMARY_ROUNDS)[:2]
         k = 0
         for (name, i, _), pts, mid in zip(brackets, points, inside, strict=True):
             ends = min(i + 2, grid.size)
