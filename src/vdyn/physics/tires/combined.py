@@ -180,9 +180,10 @@ class CombinedCurve:
             cos_t = np.where(force > 0, fbk / force, 1.0)
             sin_t = np.sqrt(np.maximum(1.0 - cos_t * cos_t, 0.0))
             u, v = sigma * cos_t, sigma * sin_t
-            np.arctan(
-                np.nan_to_num(v / (1.0 + u * c_ratio[..., None]), nan=0.0, posinf=1e12, copy=False), out=alpha[..., :k]
-            )
+            ratio = v / (1.0 + u * c_ratio[..., None])
+            if not np.isfinite(ratio).all():
+                ratio = np.nan_to_num(ratio, nan=0.0, posinf=1e12, copy=False)
+            np.arctan(ratio, out=alpha[..., :k])
             np.sqrt(np.maximum(force * force - fbk**2, 0.0), out=fy[..., :k])
             # where the curve's infinite-slip value still exceeds F_b: that asymptote last
             reach = np.sqrt(np.maximum(far * far - fb * fb, 0.0))
@@ -290,18 +291,15 @@ class CombinedCurve:
         table = np.empty((6, rows, k))
         m0, m1 = slopes[:, :-1] * h, slopes[:, 1:] * h
         table[0, :, :-1] = xp2[:, :-1]
-        if empty:  # an empty interval gives its right node (t = 1)
-            table[1, :, :-1] = np.where(ok, invh, 0.0)
-            table[2, :, :-1] = np.where(ok, fp2[:, :-1], fp2[:, 1:])
-            table[3, :, :-1] = np.where(ok, m0, 0.0)
-            table[4, :, :-1] = np.where(ok, 3.0 * df - 2.0 * m0 - m1, 0.0)
-            table[5, :, :-1] = np.where(ok, m0 + m1 - 2.0 * df, 0.0)
-        else:
-            table[1, :, :-1] = invh
-            table[2, :, :-1] = fp2[:, :-1]
-            table[3, :, :-1] = m0
-            table[4, :, :-1] = 3.0 * df - 2.0 * m0 - m1
-            table[5, :, :-1] = m0 + m1 - 2.0 * df
+        # an empty interval (h = 0) is never looked up: the search takes the last of equal
+        # keys, whose interval is not empty; its coefficients are only kept finite (t = 0)
+        if empty:
+            invh[~ok] = 0.0
+        table[1, :, :-1] = invh
+        table[2, :, :-1] = fp2[:, :-1]
+        table[3, :, :-1] = m0
+        table[4, :, :-1] = 3.0 * df - 2.0 * m0 - m1
+        table[5, :, :-1] = m0 + m1 - 2.0 * df
         table[0, :, -1] = xp2[:, -1]  # a query at the last node: held there
         table[1:, :, -1] = 0.0
         table[2, :, -1] = fp2[:, -1]
