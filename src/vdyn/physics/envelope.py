@@ -305,6 +305,25 @@ class WheelCurves:
                 out[mine] = fy[: s.size] + fy[s.size :]
         return out
 
+    def wheels_rows(self, alpha, states):
+        """(F_y, locked) of the four wheels (4, S, K) of some states only: ``states`` (S,)
+        indexes the batch, ``alpha`` (2, S, K) gives each axle K slip angles. The same
+        values as :meth:`wheels` gives those states."""
+        n, count = self.size, states.size
+        alpha = np.asarray(alpha, dtype=float)
+        k = alpha.shape[-1]
+        fy = np.empty((4, count, k))
+        locked = np.empty((4, count, k), dtype=bool)
+        for rows, curve in self.parts:
+            wheels = range(4)[rows]
+            x = np.concatenate([alpha[w // 2] for w in wheels])
+            first = wheels[0]
+            at = np.concatenate([(w - first) * n + states for w in wheels])
+            f, lk = curve.over_rows(x, at)
+            fy[rows] = f.reshape(len(wheels), count, k)
+            locked[rows] = lk.reshape(len(wheels), count, k)
+        return fy, locked
+
     def axles(self, alpha, many: bool = False):
         """Side force of each axle (2, …), both wheels at the axle's slip angle."""
         fy = self.wheels(alpha, many)[0]
@@ -383,7 +402,7 @@ def _solve_at(car: Car, m, n, delta, beta, radius, hint=None):
     return st
 
 
-def slopes_along_solution(car: Car, st, m, n, delta, beta, radius, dn: float = 1e-4):
+def slopes_along_solution(car: Car, st, m, n, delta, beta, radius, dn: float = 1e-4, states=None):
     """dS/dα of each axle along the steady-state solution (N/rad): the one stability slope.
 
     As the cornering level n grows, the side force an axle must give grows at dS_req/dn and
@@ -392,15 +411,26 @@ def slopes_along_solution(car: Car, st, m, n, delta, beta, radius, dn: float = 1
     conditions use (the slope of the ψ–α curve as the paper draws it, each point at its own
     load transfer) is (∂S/∂α)·(dS_req/dn)/(dS_req/dn − ∂S/∂n): see
     :func:`vdyn.physics.handling.slope_along_solution`, which ``handling-diagram`` uses too.
+    ``states``: the indices of the states in the batch of ``st["wheels"]`` that the other
+    arguments (and the other entries of ``st``) are for, or None for all of them.
     """
     from vdyn.physics.handling import slope_along_solution
 
     up = _loads_and_forces(car, m, n + dn, delta, beta, radius)
     alpha = np.nan_to_num(np.stack([st["alpha_front"], st["alpha_rear"]]))
     wheels = st["wheels"]
-    partial_alpha = wheels.slope(alpha)
     moved = WheelCurves(car, up["loads"], up["bfc"])
-    partial_n = (moved.axles(alpha) - wheels.axles(alpha)) / dn
+    if states is None:
+        partial_alpha = wheels.slope(alpha)
+        here = wheels.axles(alpha)
+    else:  # the states ``states`` of the batch of ``wheels`` (the other arrays are theirs only)
+        h = 1e-5  # as WheelCurves.slope
+        down = np.maximum(alpha - h, 0.0)
+        fy = wheels.wheels_rows(np.stack([alpha + h, down, alpha], axis=-1), states)[0]
+        both = fy[0::2] + fy[1::2]
+        partial_alpha = (both[..., 0] - both[..., 1]) / (alpha + h - down)
+        here = both[..., 2]
+    partial_n = (moved.axles(alpha) - here) / dn
     out = []
     for i, axle in enumerate(("front", "rear")):
         required = (up[f"side_{axle}"] - st[f"side_{axle}"]) / dn
@@ -447,6 +477,38 @@ def _settle_cycles(delta, beta, history, changes, active, k, iterations):
             active[same] = False
 
 
+class _FinalStates:
+    """The final state of every state of :func:`quasi_steady_state`, filled a batch at a time
+    (forces, loads, slip angles, the stability slopes and the wheels' lock flags)."""
+
+    def __init__(self, size: int):
+        self.kept = np.zeros(size, dtype=bool)
+        for name in ("side_front", "side_rear", "brake", "speed_squared", "alpha_front", "alpha_rear"):
+            setattr(self, name, np.empty(size))
+        self.slope_front, self.slope_rear = np.empty(size), np.empty(size)
+        self.loads, self.bfc = np.empty((4, size)), np.empty((4, size))
+        self.locked = np.empty((4, size), dtype=bool)
+
+    def keep(self, car: Car, st, pos, where, m, n, delta, beta, radius) -> None:
+        """Keep the states ``pos`` of the solved batch ``st``, which are the states
+        ``where[pos]`` of the whole (solved at ``delta``, ``beta`` of those)."""
+        g = where[pos]
+        self.kept[g] = True
+        sub = {
+            key: st[key][pos]
+            for key in ("side_front", "side_rear", "brake", "speed_squared", "alpha_front", "alpha_rear")
+        }
+        for key, value in sub.items():
+            getattr(self, key)[g] = value
+        self.loads[:, g] = np.stack([x[pos] for x in st["loads"]])
+        self.bfc[:, g] = np.stack([x[pos] for x in st["bfc"]])
+        sub["wheels"] = st["wheels"]
+        slopes = slopes_along_solution(car, sub, m[g], n[g], delta[g], beta[g], radius, states=pos)
+        self.slope_front[g], self.slope_rear[g] = slopes
+        alpha = np.nan_to_num(np.stack([sub["alpha_front"], sub["alpha_rear"]]))
+        self.locked[:, g] = st["wheels"].wheels_rows(alpha[..., None], pos)[1][..., 0]
+
+
 def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: float = 1e-8):
     """Solve the quasi-steady state at deceleration ``m`` and cornering ``n`` (in g), vectorised.
 
@@ -472,6 +534,7 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     last_alpha = np.full((2, m.size), np.nan)  # each state's last slip angles: the next pass's bracket hint
     history: list[tuple[np.ndarray, np.ndarray]] = []  # previous (δ, β) of every state
     changes: list[np.ndarray] = []  # the step of every still-active state, each pass
+    final = _FinalStates(m.size)
     for k in range(iterations):
         idx = np.nonzero(active)[0]
         if idx.size == 0:
@@ -481,6 +544,8 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
         new_delta = car.wheelbase / radius + st["alpha_front"] - st["alpha_rear"]
         new_beta = st["alpha_rear"] - car.b / radius
         solved = np.isfinite(new_delta)
+        if not solved.all():  # no slip angle gives an axle its force: δ, β stay, this state is final
+            final.keep(car, st, np.nonzero(~solved)[0], idx, m, n, delta, beta, radius)
         change = np.maximum(np.abs(new_delta - delta[idx]), np.abs(new_beta - beta[idx]))
         history.append((delta.copy(), beta.copy()))
         delta[idx] = np.where(solved, new_delta, delta[idx])
@@ -500,12 +565,16 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     # states still creeping at the iteration limit count as converged if the last step was
     # below ACCEPT rad (1e-4 deg): near the limit the fixed point is approached slowly
     converged |= last_change < ACCEPT
-    st = _solve_at(car, m, n, delta, beta, radius, hint=last_alpha)
-    alpha_f, alpha_r, loads, bfc = st["alpha_front"], st["alpha_rear"], st["loads"], st["bfc"]
-    slope_f, slope_r = slopes_along_solution(car, st, m, n, delta, beta, radius)
-    locked = st["wheels"].wheels(np.nan_to_num(np.stack([alpha_f, alpha_r])))[1]
-    locks = tuple(locked)
-    v2 = st["speed_squared"]
+    # every other state is solved once more at its last iterate (the states kept above are
+    # the same solved again: their δ, β did not move after the pass that kept them)
+    redo = np.nonzero(~final.kept)[0]
+    if redo.size:
+        st = _solve_at(car, m[redo], n[redo], delta[redo], beta[redo], radius, hint=last_alpha[:, redo])
+        final.keep(car, st, np.arange(redo.size), redo, m, n, delta, beta, radius)
+    alpha_f, alpha_r, loads, bfc = final.alpha_front, final.alpha_rear, tuple(final.loads), tuple(final.bfc)
+    slope_f, slope_r = final.slope_front, final.slope_rear
+    locks = tuple(final.locked)
+    v2 = final.speed_squared
     with np.errstate(divide="ignore", invalid="ignore"):
         # eq 33: (W b/L)·dα_F/dS_F − (W a/L)·dα_R/dS_R + g·L/V² > 0, slopes positive
         margin = car.front_static / slope_f - car.rear_static / slope_r + G0 * car.wheelbase / v2
@@ -517,9 +586,9 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     out = {
         "m": m,
         "n": n,
-        "side_front": st["side_front"],
-        "side_rear": st["side_rear"],
-        "brake": st["brake"],
+        "side_front": final.side_front,
+        "side_rear": final.side_rear,
+        "brake": final.brake,
         "loads": loads,
         "bfc": bfc,
         "alpha_front": alpha_f,
