@@ -483,8 +483,8 @@ class _FinalStates:
 
     def __init__(self, size: int):
         self.kept = np.zeros(size, dtype=bool)
-        for name in ("side_front", "side_rear", "brake", "speed_squared", "alpha_front", "alpha_rear"):
-            setattr(self, name, np.empty(size))
+        self.side_front, self.side_rear, self.brake = np.empty(size), np.empty(size), np.empty(size)
+        self.speed_squared, self.alpha_front, self.alpha_rear = np.empty(size), np.empty(size), np.empty(size)
         self.slope_front, self.slope_rear = np.empty(size), np.empty(size)
         self.loads, self.bfc = np.empty((4, size)), np.empty((4, size))
         self.locked = np.empty((4, size), dtype=bool)
