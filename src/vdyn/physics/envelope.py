@@ -489,6 +489,13 @@ class _FinalStates:
         self.loads, self.bfc = np.empty((4, size)), np.empty((4, size))
         self.locked = np.empty((4, size), dtype=bool)
 
+    def forces(self, st, g) -> None:
+        """Set the forces, loads and braking-force coefficients of the states ``g`` from ``st``."""
+        for key in ("side_front", "side_rear", "brake", "speed_squared"):
+            getattr(self, key)[g] = st[key]
+        self.loads[:, g] = np.stack(st["loads"])
+        self.bfc[:, g] = np.stack(st["bfc"])
+
     def keep(self, car: Car, st, pos, where, m, n, delta, beta, radius) -> None:
         """Keep the states ``pos`` of the solved batch ``st``, which are the states
         ``where[pos]`` of the whole (solved at ``delta``, ``beta`` of those)."""
@@ -517,6 +524,13 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     broadcast; ``converged`` says whether the δ, β iteration met ``tol`` (rad). A state
     asked for more than once is solved once (the limit searches ask for the same level
     again where a bracket has closed).
+
+    A state's slip angles, stability slopes and lock flags are those of the pass that
+    settled it where it converged (its δ, β then move by less than ``tol`` after it: the
+    slip angles differ from a solve at the returned δ, β by about a tenth of that) or found
+    no slip angle for an axle (δ, β do not move after it), its forces and loads those of
+    eqs 42–44 at the returned δ, β; every other state is solved once more at its returned
+    δ, β.
     """
     m, n = np.broadcast_arrays(np.asarray(m, dtype=float), np.asarray(n, dtype=float))
     shape = m.shape
@@ -551,6 +565,8 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
         delta[idx] = np.where(solved, new_delta, delta[idx])
         beta[idx] = np.where(solved, new_beta, beta[idx])
         converged[idx] = solved & (change < tol)
+        if converged[idx].any():  # this pass's state is the final one, to within tol in δ and β
+            final.keep(car, st, np.nonzero(converged[idx])[0], idx, m, n, history[-1][0], history[-1][1], radius)
         last_change[idx] = np.where(solved, change, np.inf)
         # a state creeping below ACCEPT after a few passes is taken as converged now rather
         # than at the iteration limit (the result is the same; the tail of slow states was
@@ -565,8 +581,12 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     # states still creeping at the iteration limit count as converged if the last step was
     # below ACCEPT rad (1e-4 deg): near the limit the fixed point is approached slowly
     converged |= last_change < ACCEPT
-    # every other state is solved once more at its last iterate (the states kept above are
-    # the same solved again: their δ, β did not move after the pass that kept them)
+    # every other state is solved once more at its last iterate (a state kept above is the
+    # same solved again where its δ, β did not move after the pass that kept it, and the
+    # same to within tol where it converged in that pass)
+    kept = np.nonzero(final.kept)[0]
+    if kept.size:  # their forces and loads exactly at the returned δ, β (eqs 42–44 hold there)
+        final.forces(_loads_and_forces(car, m[kept], n[kept], delta[kept], beta[kept], radius), kept)
     redo = np.nonzero(~final.kept)[0]
     if redo.size:
         st = _solve_at(car, m[redo], n[redo], delta[redo], beta[redo], radius, hint=last_alpha[:, redo])
