@@ -477,6 +477,18 @@ def _settle_cycles(delta, beta, history, changes, active, k, iterations):
             active[same] = False
 
 
+#: states solved together in one pass: larger batches take more memory (the saloon envelope peaked
+#: at 78 MB solving 724 at once) and are no faster
+CHUNK = 128
+
+
+def _chunks(size: int):
+    """Slices of at most CHUNK states covering ``size`` states, in about equal parts."""
+    count = max(-(-size // CHUNK), 1)
+    edges = np.linspace(0, size, count + 1).round().astype(int)
+    return [slice(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True) if b > a]
+
+
 class _FinalStates:
     """The final state of every state of :func:`quasi_steady_state`, filled a batch at a time
     (forces, loads, slip angles, the stability slopes and the wheels' lock flags)."""
@@ -553,20 +565,25 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
         idx = np.nonzero(active)[0]
         if idx.size == 0:
             break
-        st = _solve_at(car, m[idx], n[idx], delta[idx], beta[idx], radius, hint=last_alpha[:, idx])
-        last_alpha[0, idx], last_alpha[1, idx] = st["alpha_front"], st["alpha_rear"]
-        new_delta = car.wheelbase / radius + st["alpha_front"] - st["alpha_rear"]
-        new_beta = st["alpha_rear"] - car.b / radius
+        new_delta, new_beta = np.empty(idx.size), np.empty(idx.size)
+        for part in _chunks(idx.size):  # a pass a chunk of states at a time: the same answers, less memory
+            ids = idx[part]
+            st = _solve_at(car, m[ids], n[ids], delta[ids], beta[ids], radius, hint=last_alpha[:, ids])
+            last_alpha[0, ids], last_alpha[1, ids] = st["alpha_front"], st["alpha_rear"]
+            nd = car.wheelbase / radius + st["alpha_front"] - st["alpha_rear"]
+            nb = st["alpha_rear"] - car.b / radius
+            new_delta[part], new_beta[part] = nd, nb
+            done = ~np.isfinite(nd)  # no slip angle gives an axle its force: δ, β stay, this state is final
+            # or it converged: this pass's state is the final one, to within tol in δ and β
+            done |= np.maximum(np.abs(nd - delta[ids]), np.abs(nb - beta[ids])) < tol
+            if done.any():
+                final.keep(car, st, np.nonzero(done)[0], ids, m, n, delta, beta, radius)
         solved = np.isfinite(new_delta)
-        if not solved.all():  # no slip angle gives an axle its force: δ, β stay, this state is final
-            final.keep(car, st, np.nonzero(~solved)[0], idx, m, n, delta, beta, radius)
         change = np.maximum(np.abs(new_delta - delta[idx]), np.abs(new_beta - beta[idx]))
         history.append((delta.copy(), beta.copy()))
         delta[idx] = np.where(solved, new_delta, delta[idx])
         beta[idx] = np.where(solved, new_beta, beta[idx])
         converged[idx] = solved & (change < tol)
-        if converged[idx].any():  # this pass's state is the final one, to within tol in δ and β
-            final.keep(car, st, np.nonzero(converged[idx])[0], idx, m, n, history[-1][0], history[-1][1], radius)
         last_change[idx] = np.where(solved, change, np.inf)
         # a state creeping below ACCEPT after a few passes is taken as converged now rather
         # than at the iteration limit (the result is the same; the tail of slow states was
@@ -588,9 +605,10 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     if kept.size:  # their forces and loads exactly at the returned δ, β (eqs 42–44 hold there)
         final.forces(_loads_and_forces(car, m[kept], n[kept], delta[kept], beta[kept], radius), kept)
     redo = np.nonzero(~final.kept)[0]
-    if redo.size:
-        st = _solve_at(car, m[redo], n[redo], delta[redo], beta[redo], radius, hint=last_alpha[:, redo])
-        final.keep(car, st, np.arange(redo.size), redo, m, n, delta, beta, radius)
+    for part in _chunks(redo.size):
+        ids = redo[part]
+        st = _solve_at(car, m[ids], n[ids], delta[ids], beta[ids], radius, hint=last_alpha[:, ids])
+        final.keep(car, st, np.arange(ids.size), ids, m, n, delta, beta, radius)
     alpha_f, alpha_r, loads, bfc = final.alpha_front, final.alpha_rear, tuple(final.loads), tuple(final.bfc)
     slope_f, slope_r = final.slope_front, final.slope_rear
     locks = tuple(final.locked)
