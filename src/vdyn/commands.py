@@ -282,7 +282,7 @@ CALCULATORS: dict[str, Calculator] = {
                 help="Rows: envelope, or steer (steer and body slip vs cornering level, Fig. 14).",
             ),
         },
-        Cost(2500.0, 16.0, "decels", 51),
+        Cost(1100.0, 12.0, "decels", 51),
         short_help="Cornering while braking: spin or plough limits.",
         help="Maximum cornering while braking on a constant radius: four wheels, combined slip, spin or plough "
         "(LR 314 §4).",
