@@ -329,12 +329,6 @@ class WheelCurves:
         fy = self.wheels(alpha, many)[0]
         return fy[0::2] + fy[1::2]
 
-    def slope(self, alpha, h: float = 1e-5):
-        """∂S/∂α of each axle (N/rad), as :func:`axle_slope`."""
-        down = np.maximum(alpha - h, 0.0)
-        both = self.axles(np.stack([alpha + h, down], axis=-1), many=True)
-        return (both[..., 0] - both[..., 1]) / (alpha + h - down)
-
 
 def _forces(car: Car, m, n, beta, radius):
     """The wheel loads and the right-hand sides of eqs 42–44 for given β (δ enters the rows)."""
@@ -402,7 +396,7 @@ def _solve_at(car: Car, m, n, delta, beta, radius, hint=None):
     return st
 
 
-def slopes_along_solution(car: Car, st, m, n, delta, beta, radius, dn: float = 1e-4, states=None):
+def slopes_along_solution(car: Car, m, n, delta, beta, radius, alpha, partial_alpha, here, sides, dn: float = 1e-4):
     """dS/dα of each axle along the steady-state solution (N/rad): the one stability slope.
 
     As the cornering level n grows, the side force an axle must give grows at dS_req/dn and
@@ -411,29 +405,33 @@ def slopes_along_solution(car: Car, st, m, n, delta, beta, radius, dn: float = 1
     conditions use (the slope of the ψ–α curve as the paper draws it, each point at its own
     load transfer) is (∂S/∂α)·(dS_req/dn)/(dS_req/dn − ∂S/∂n): see
     :func:`vdyn.physics.handling.slope_along_solution`, which ``handling-diagram`` uses too.
-    ``states``: the indices of the states in the batch of ``st["wheels"]`` that the other
-    arguments (and the other entries of ``st``) are for, or None for all of them.
+
+    Parameters
+    ----------
+    m, n : array_like
+        Deceleration and cornering level of the states (in g).
+    delta, beta : array_like
+        Steer and the paper's body slip (rad) the state was solved at.
+    radius : float
+        Path radius (m).
+    alpha : numpy.ndarray
+        (2, N) the axles' slip angles there (rad; 0 where an axle has none).
+    partial_alpha, here : numpy.ndarray
+        (2, N) ∂S/∂α (N/rad, wheel loads and longitudinal forces held) and S (N) of each
+        axle at ``alpha``, on the state's own curves.
+    sides : numpy.ndarray
+        (2, N) the side forces eqs 42–44 ask of the axles there (N).
+    dn : float
+        Step in n (in g) of the one-sided difference for ∂S/∂n and dS_req/dn.
     """
     from vdyn.physics.handling import slope_along_solution
 
     up = _loads_and_forces(car, m, n + dn, delta, beta, radius)
-    alpha = np.nan_to_num(np.stack([st["alpha_front"], st["alpha_rear"]]))
-    wheels = st["wheels"]
     moved = WheelCurves(car, up["loads"], up["bfc"])
-    if states is None:
-        partial_alpha = wheels.slope(alpha)
-        here = wheels.axles(alpha)
-    else:  # the states ``states`` of the batch of ``wheels`` (the other arrays are theirs only)
-        h = 1e-5  # as WheelCurves.slope
-        down = np.maximum(alpha - h, 0.0)
-        fy = wheels.wheels_rows(np.stack([alpha + h, down, alpha], axis=-1), states)[0]
-        both = fy[0::2] + fy[1::2]
-        partial_alpha = (both[..., 0] - both[..., 1]) / (alpha + h - down)
-        here = both[..., 2]
     partial_n = (moved.axles(alpha) - here) / dn
     out = []
     for i, axle in enumerate(("front", "rear")):
-        required = (up[f"side_{axle}"] - st[f"side_{axle}"]) / dn
+        required = (up[f"side_{axle}"] - sides[i]) / dn
         out.append(slope_along_solution(partial_alpha[i], partial_n[i], required))
     return out[0], out[1]
 
@@ -500,6 +498,8 @@ class _FinalStates:
         self.slope_front, self.slope_rear = np.empty(size), np.empty(size)
         self.loads, self.bfc = np.empty((4, size)), np.empty((4, size))
         self.locked = np.empty((4, size), dtype=bool)
+        self.partial_alpha, self.here, self.pass_side = np.empty((2, size)), np.empty((2, size)), np.empty((2, size))
+        self.pass_delta, self.pass_beta = np.empty(size), np.empty(size)
 
     def forces(self, st, g) -> None:
         """Set the forces, loads and braking-force coefficients of the states ``g`` from ``st``."""
@@ -521,11 +521,36 @@ class _FinalStates:
             getattr(self, key)[g] = value
         self.loads[:, g] = np.stack([x[pos] for x in st["loads"]])
         self.bfc[:, g] = np.stack([x[pos] for x in st["bfc"]])
-        sub["wheels"] = st["wheels"]
-        slopes = slopes_along_solution(car, sub, m[g], n[g], delta[g], beta[g], radius, states=pos)
-        self.slope_front[g], self.slope_rear[g] = slopes
+        # what the stability slopes need of this pass's curves (∂S/∂α as axle_slope takes
+        # it, and S at α), and the side forces; the rest is in finish()
         alpha = np.nan_to_num(np.stack([sub["alpha_front"], sub["alpha_rear"]]))
-        self.locked[:, g] = st["wheels"].wheels_rows(alpha[..., None], pos)[1][..., 0]
+        h = 1e-5  # as WheelCurves.slope
+        down = np.maximum(alpha - h, 0.0)
+        fy, locked = st["wheels"].wheels_rows(np.stack([alpha + h, down, alpha], axis=-1), pos)
+        both = fy[0::2] + fy[1::2]
+        self.partial_alpha[:, g] = (both[..., 0] - both[..., 1]) / (alpha + h - down)
+        self.here[:, g] = both[..., 2]
+        self.pass_side[:, g] = np.stack([sub["side_front"], sub["side_rear"]])
+        self.pass_delta[g], self.pass_beta[g] = delta[g], beta[g]
+        self.locked[:, g] = locked[..., 2]
+
+    def finish(self, car: Car, m, n, radius) -> None:
+        """The stability slopes of every state (:func:`slopes_along_solution`, the states'
+        moved curves built together, CHUNK at a time)."""
+        alpha = np.nan_to_num(np.stack([self.alpha_front, self.alpha_rear]))
+        for part in _chunks(m.size):
+            self.slope_front[part], self.slope_rear[part] = slopes_along_solution(
+                car,
+                m[part],
+                n[part],
+                self.pass_delta[part],
+                self.pass_beta[part],
+                radius,
+                alpha[:, part],
+                self.partial_alpha[:, part],
+                self.here[:, part],
+                self.pass_side[:, part],
+            )
 
 
 def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: float = 1e-8):
@@ -609,6 +634,7 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
         ids = redo[part]
         st = _solve_at(car, m[ids], n[ids], delta[ids], beta[ids], radius, hint=last_alpha[:, ids])
         final.keep(car, st, np.arange(ids.size), ids, m, n, delta, beta, radius)
+    final.finish(car, m, n, radius)
     alpha_f, alpha_r, loads, bfc = final.alpha_front, final.alpha_rear, tuple(final.loads), tuple(final.bfc)
     slope_f, slope_r = final.slope_front, final.slope_rear
     locks = tuple(final.locked)
