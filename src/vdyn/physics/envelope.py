@@ -305,16 +305,29 @@ class WheelCurves:
                 out[mine] = fy[: s.size] + fy[s.size :]
         return out
 
+    def wheels_rows(self, alpha, states):
+        """(F_y, locked) of the four wheels (4, S, K) of some states only: ``states`` (S,)
+        indexes the batch, ``alpha`` (2, S, K) gives each axle K slip angles. The same
+        values as :meth:`wheels` gives those states."""
+        n, count = self.size, states.size
+        alpha = np.asarray(alpha, dtype=float)
+        k = alpha.shape[-1]
+        fy = np.empty((4, count, k))
+        locked = np.empty((4, count, k), dtype=bool)
+        for rows, curve in self.parts:
+            wheels = range(4)[rows]
+            x = np.concatenate([alpha[w // 2] for w in wheels])
+            first = wheels[0]
+            at = np.concatenate([(w - first) * n + states for w in wheels])
+            f, lk = curve.over_rows(x, at)
+            fy[rows] = f.reshape(len(wheels), count, k)
+            locked[rows] = lk.reshape(len(wheels), count, k)
+        return fy, locked
+
     def axles(self, alpha, many: bool = False):
         """Side force of each axle (2, …), both wheels at the axle's slip angle."""
         fy = self.wheels(alpha, many)[0]
         return fy[0::2] + fy[1::2]
-
-    def slope(self, alpha, h: float = 1e-5):
-        """∂S/∂α of each axle (N/rad), as :func:`axle_slope`."""
-        down = np.maximum(alpha - h, 0.0)
-        both = self.axles(np.stack([alpha + h, down], axis=-1), many=True)
-        return (both[..., 0] - both[..., 1]) / (alpha + h - down)
 
 
 def _forces(car: Car, m, n, beta, radius):
@@ -383,7 +396,7 @@ def _solve_at(car: Car, m, n, delta, beta, radius, hint=None):
     return st
 
 
-def slopes_along_solution(car: Car, st, m, n, delta, beta, radius, dn: float = 1e-4):
+def slopes_along_solution(car: Car, m, n, delta, beta, radius, alpha, partial_alpha, here, sides, dn: float = 1e-4):
     """dS/dα of each axle along the steady-state solution (N/rad): the one stability slope.
 
     As the cornering level n grows, the side force an axle must give grows at dS_req/dn and
@@ -392,18 +405,33 @@ def slopes_along_solution(car: Car, st, m, n, delta, beta, radius, dn: float = 1
     conditions use (the slope of the ψ–α curve as the paper draws it, each point at its own
     load transfer) is (∂S/∂α)·(dS_req/dn)/(dS_req/dn − ∂S/∂n): see
     :func:`vdyn.physics.handling.slope_along_solution`, which ``handling-diagram`` uses too.
+
+    Parameters
+    ----------
+    m, n : array_like
+        Deceleration and cornering level of the states (in g).
+    delta, beta : array_like
+        Steer and the paper's body slip (rad) the state was solved at.
+    radius : float
+        Path radius (m).
+    alpha : numpy.ndarray
+        (2, N) the axles' slip angles there (rad; 0 where an axle has none).
+    partial_alpha, here : numpy.ndarray
+        (2, N) ∂S/∂α (N/rad, wheel loads and longitudinal forces held) and S (N) of each
+        axle at ``alpha``, on the state's own curves.
+    sides : numpy.ndarray
+        (2, N) the side forces eqs 42–44 ask of the axles there (N).
+    dn : float
+        Step in n (in g) of the one-sided difference for ∂S/∂n and dS_req/dn.
     """
     from vdyn.physics.handling import slope_along_solution
 
     up = _loads_and_forces(car, m, n + dn, delta, beta, radius)
-    alpha = np.nan_to_num(np.stack([st["alpha_front"], st["alpha_rear"]]))
-    wheels = st["wheels"]
-    partial_alpha = wheels.slope(alpha)
     moved = WheelCurves(car, up["loads"], up["bfc"])
-    partial_n = (moved.axles(alpha) - wheels.axles(alpha)) / dn
+    partial_n = (moved.axles(alpha) - here) / dn
     out = []
     for i, axle in enumerate(("front", "rear")):
-        required = (up[f"side_{axle}"] - st[f"side_{axle}"]) / dn
+        required = (up[f"side_{axle}"] - sides[i]) / dn
         out.append(slope_along_solution(partial_alpha[i], partial_n[i], required))
     return out[0], out[1]
 
@@ -447,6 +475,84 @@ def _settle_cycles(delta, beta, history, changes, active, k, iterations):
             active[same] = False
 
 
+#: states solved together in one pass: larger batches take more memory (the saloon envelope peaked
+#: at 78 MB solving 724 at once) and are no faster
+CHUNK = 128
+
+
+def _chunks(size: int):
+    """Slices of at most CHUNK states covering ``size`` states, in about equal parts."""
+    count = max(-(-size // CHUNK), 1)
+    edges = np.linspace(0, size, count + 1).round().astype(int)
+    return [slice(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:], strict=True) if b > a]
+
+
+class _FinalStates:
+    """The final state of every state of :func:`quasi_steady_state`, filled a batch at a time
+    (forces, loads, slip angles, the stability slopes and the wheels' lock flags)."""
+
+    def __init__(self, size: int):
+        self.kept = np.zeros(size, dtype=bool)
+        self.side_front, self.side_rear, self.brake = np.empty(size), np.empty(size), np.empty(size)
+        self.speed_squared, self.alpha_front, self.alpha_rear = np.empty(size), np.empty(size), np.empty(size)
+        self.slope_front, self.slope_rear = np.empty(size), np.empty(size)
+        self.loads, self.bfc = np.empty((4, size)), np.empty((4, size))
+        self.locked = np.empty((4, size), dtype=bool)
+        self.partial_alpha, self.here, self.pass_side = np.empty((2, size)), np.empty((2, size)), np.empty((2, size))
+        self.pass_delta, self.pass_beta = np.empty(size), np.empty(size)
+
+    def forces(self, st, g) -> None:
+        """Set the forces, loads and braking-force coefficients of the states ``g`` from ``st``."""
+        for key in ("side_front", "side_rear", "brake", "speed_squared"):
+            getattr(self, key)[g] = st[key]
+        self.loads[:, g] = np.stack(st["loads"])
+        self.bfc[:, g] = np.stack(st["bfc"])
+
+    def keep(self, car: Car, st, pos, where, m, n, delta, beta, radius) -> None:
+        """Keep the states ``pos`` of the solved batch ``st``, which are the states
+        ``where[pos]`` of the whole (solved at ``delta``, ``beta`` of those)."""
+        g = where[pos]
+        self.kept[g] = True
+        sub = {
+            key: st[key][pos]
+            for key in ("side_front", "side_rear", "brake", "speed_squared", "alpha_front", "alpha_rear")
+        }
+        for key, value in sub.items():
+            getattr(self, key)[g] = value
+        self.loads[:, g] = np.stack([x[pos] for x in st["loads"]])
+        self.bfc[:, g] = np.stack([x[pos] for x in st["bfc"]])
+        # what the stability slopes need of this pass's curves (∂S/∂α as axle_slope takes
+        # it, and S at α), and the side forces; the rest is in finish()
+        alpha = np.nan_to_num(np.stack([sub["alpha_front"], sub["alpha_rear"]]))
+        h = 1e-5  # as WheelCurves.slope
+        down = np.maximum(alpha - h, 0.0)
+        fy, locked = st["wheels"].wheels_rows(np.stack([alpha + h, down, alpha], axis=-1), pos)
+        both = fy[0::2] + fy[1::2]
+        self.partial_alpha[:, g] = (both[..., 0] - both[..., 1]) / (alpha + h - down)
+        self.here[:, g] = both[..., 2]
+        self.pass_side[:, g] = np.stack([sub["side_front"], sub["side_rear"]])
+        self.pass_delta[g], self.pass_beta[g] = delta[g], beta[g]
+        self.locked[:, g] = locked[..., 2]
+
+    def finish(self, car: Car, m, n, radius) -> None:
+        """The stability slopes of every state (:func:`slopes_along_solution`, the states'
+        moved curves built together, CHUNK at a time)."""
+        alpha = np.nan_to_num(np.stack([self.alpha_front, self.alpha_rear]))
+        for part in _chunks(m.size):
+            self.slope_front[part], self.slope_rear[part] = slopes_along_solution(
+                car,
+                m[part],
+                n[part],
+                self.pass_delta[part],
+                self.pass_beta[part],
+                radius,
+                alpha[:, part],
+                self.partial_alpha[:, part],
+                self.here[:, part],
+                self.pass_side[:, part],
+            )
+
+
 def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: float = 1e-8):
     """Solve the quasi-steady state at deceleration ``m`` and cornering ``n`` (in g), vectorised.
 
@@ -455,6 +561,13 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     broadcast; ``converged`` says whether the δ, β iteration met ``tol`` (rad). A state
     asked for more than once is solved once (the limit searches ask for the same level
     again where a bracket has closed).
+
+    A state's slip angles, stability slopes and lock flags are those of the pass that
+    settled it where it converged (its δ, β then move by less than ``tol`` after it: the
+    slip angles differ from a solve at the returned δ, β by about a tenth of that) or found
+    no slip angle for an axle (δ, β do not move after it), its forces and loads those of
+    eqs 42–44 at the returned δ, β; every other state is solved once more at its returned
+    δ, β.
     """
     m, n = np.broadcast_arrays(np.asarray(m, dtype=float), np.asarray(n, dtype=float))
     shape = m.shape
@@ -472,14 +585,24 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     last_alpha = np.full((2, m.size), np.nan)  # each state's last slip angles: the next pass's bracket hint
     history: list[tuple[np.ndarray, np.ndarray]] = []  # previous (δ, β) of every state
     changes: list[np.ndarray] = []  # the step of every still-active state, each pass
+    final = _FinalStates(m.size)
     for k in range(iterations):
         idx = np.nonzero(active)[0]
         if idx.size == 0:
             break
-        st = _solve_at(car, m[idx], n[idx], delta[idx], beta[idx], radius, hint=last_alpha[:, idx])
-        last_alpha[0, idx], last_alpha[1, idx] = st["alpha_front"], st["alpha_rear"]
-        new_delta = car.wheelbase / radius + st["alpha_front"] - st["alpha_rear"]
-        new_beta = st["alpha_rear"] - car.b / radius
+        new_delta, new_beta = np.empty(idx.size), np.empty(idx.size)
+        for part in _chunks(idx.size):  # a pass a chunk of states at a time: the same answers, less memory
+            ids = idx[part]
+            st = _solve_at(car, m[ids], n[ids], delta[ids], beta[ids], radius, hint=last_alpha[:, ids])
+            last_alpha[0, ids], last_alpha[1, ids] = st["alpha_front"], st["alpha_rear"]
+            nd = car.wheelbase / radius + st["alpha_front"] - st["alpha_rear"]
+            nb = st["alpha_rear"] - car.b / radius
+            new_delta[part], new_beta[part] = nd, nb
+            done = ~np.isfinite(nd)  # no slip angle gives an axle its force: δ, β stay, this state is final
+            # or it converged: this pass's state is the final one, to within tol in δ and β
+            done |= np.maximum(np.abs(nd - delta[ids]), np.abs(nb - beta[ids])) < tol
+            if done.any():
+                final.keep(car, st, np.nonzero(done)[0], ids, m, n, delta, beta, radius)
         solved = np.isfinite(new_delta)
         change = np.maximum(np.abs(new_delta - delta[idx]), np.abs(new_beta - beta[idx]))
         history.append((delta.copy(), beta.copy()))
@@ -500,12 +623,22 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     # states still creeping at the iteration limit count as converged if the last step was
     # below ACCEPT rad (1e-4 deg): near the limit the fixed point is approached slowly
     converged |= last_change < ACCEPT
-    st = _solve_at(car, m, n, delta, beta, radius, hint=last_alpha)
-    alpha_f, alpha_r, loads, bfc = st["alpha_front"], st["alpha_rear"], st["loads"], st["bfc"]
-    slope_f, slope_r = slopes_along_solution(car, st, m, n, delta, beta, radius)
-    locked = st["wheels"].wheels(np.nan_to_num(np.stack([alpha_f, alpha_r])))[1]
-    locks = tuple(locked)
-    v2 = st["speed_squared"]
+    # every other state is solved once more at its last iterate (a state kept above is the
+    # same solved again where its δ, β did not move after the pass that kept it, and the
+    # same to within tol where it converged in that pass)
+    kept = np.nonzero(final.kept)[0]
+    if kept.size:  # their forces and loads exactly at the returned δ, β (eqs 42–44 hold there)
+        final.forces(_loads_and_forces(car, m[kept], n[kept], delta[kept], beta[kept], radius), kept)
+    redo = np.nonzero(~final.kept)[0]
+    for part in _chunks(redo.size):
+        ids = redo[part]
+        st = _solve_at(car, m[ids], n[ids], delta[ids], beta[ids], radius, hint=last_alpha[:, ids])
+        final.keep(car, st, np.arange(ids.size), ids, m, n, delta, beta, radius)
+    final.finish(car, m, n, radius)
+    alpha_f, alpha_r, loads, bfc = final.alpha_front, final.alpha_rear, tuple(final.loads), tuple(final.bfc)
+    slope_f, slope_r = final.slope_front, final.slope_rear
+    locks = tuple(final.locked)
+    v2 = final.speed_squared
     with np.errstate(divide="ignore", invalid="ignore"):
         # eq 33: (W b/L)·dα_F/dS_F − (W a/L)·dα_R/dS_R + g·L/V² > 0, slopes positive
         margin = car.front_static / slope_f - car.rear_static / slope_r + G0 * car.wheelbase / v2
@@ -517,9 +650,9 @@ def quasi_steady_state(car: Car, m, n, radius, *, iterations: int = 40, tol: flo
     out = {
         "m": m,
         "n": n,
-        "side_front": st["side_front"],
-        "side_rear": st["side_rear"],
-        "brake": st["brake"],
+        "side_front": final.side_front,
+        "side_rear": final.side_rear,
+        "brake": final.brake,
         "loads": loads,
         "bfc": bfc,
         "alpha_front": alpha_f,
