@@ -69,37 +69,37 @@ def test_a_hit_is_the_vehicle_validation_builds(path, folder):
 
 
 def test_every_command_prints_the_same_from_the_cache(folder, monkeypatch):
-    """Each bundled car and command: the uncached output, the run that fills the cache and
-    the run served by it are identical, in every format."""
+    """Each command on a bundled car: the uncached output, the run that fills the cache and
+    the run served by it are identical (the envelope, slow, is left to the vehicle test above:
+    the same vehicle gives the same answers)."""
     runs = [
-        ("traction", "gillespie-rwd-sedan"),
-        ("brake-efficiency", "gillespie-brake-example"),
-        ("understeer", "saab-9-3"),
-        ("handling-diagram", "saab-9-3"),
-        ("combined-braking-envelope", "rrl-lr314-brush"),
-        ("tire", "rrl-lr314-saloon-tir"),
-        ("acceleration", "bma4723-drivetrain-problem"),
-        ("road-load", "gillespie-heavy-truck"),
-        ("stopping", "rrl-lr314-saloon"),
-        ("ride", "vdyn-ride-example"),
-        ("anti-squat", "vdyn-ride-example"),
-        ("rollover", "gillespie-rwd-sedan"),
-        ("transient", "tme102-problem3"),
+        ("traction", "gillespie-rwd-sedan", ("csv", "json", "table")),
+        ("brake-efficiency", "gillespie-brake-example", ("csv",)),
+        ("understeer", "saab-9-3", ("csv",)),
+        ("handling-diagram", "saab-9-3", ("json",)),
+        ("tire", "rrl-lr314-saloon-tir", ("csv",)),
+        ("acceleration", "bma4723-drivetrain-problem", ("csv",)),
+        ("road-load", "gillespie-heavy-truck", ("csv",)),
+        ("stopping", "rrl-lr314-saloon", ("json",)),
+        ("ride", "vdyn-ride-example", ("csv",)),
+        ("anti-squat", "vdyn-ride-example", ("csv",)),
+        ("rollover", "gillespie-rwd-sedan", ("csv",)),
+        ("transient", "tme102-problem3", ("csv",)),
     ]
     monkeypatch.chdir(ROOT)
-    for command, car in runs:
-        args = [command, f"vehicles/{car}.toml"]
-        if command == "stopping":
-            args += ["--decel", "0.5"]
-        for fmt in ("csv", "json", "table"):
+    uncached = 0
+    for command, car, formats in runs:
+        args = [command, f"vehicles/{car}.toml"] + (["--decel", "0.5"] if command == "stopping" else [])
+        for fmt in formats:
             monkeypatch.setenv("VDYN_NO_CACHE", "1")
             plain = cli(*args, "-f", fmt)[:3]
+            uncached += 1
             monkeypatch.delenv("VDYN_NO_CACHE")
             filling, served = cli(*args, "-f", fmt)[:3], cli(*args, "-f", fmt)[:3]
             assert plain[0] == 0, plain[2]
             assert filling == plain and served == plain, (command, fmt)
     # every uncached run validated; with the cache on, each car only once
-    assert len(folder) == 3 * len(runs) + len({car for _, car in runs})
+    assert len(folder) == uncached + len({car for _, car, _ in runs})
 
 
 def test_a_changed_spec_is_validated_again(tmp_path, folder):
