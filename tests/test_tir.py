@@ -15,7 +15,7 @@ import re
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from conftest import VEHICLES, cli
@@ -150,6 +150,7 @@ def test_side_force_is_odd_for_a_symmetric_file(alpha, fz):
 
 @settings(max_examples=40, deadline=None)
 @given(kappa=slips, alpha=angles, fz=loads)
+@example(kappa=0.1875, alpha=0.03125, fz=200.0)
 def test_forces_stay_within_the_files_friction(kappa, alpha, fz):
     tire = make_tire("tir", tir=FILE)
     mu = max(float(mf_tir.lateral_friction(FILE, fz)), float(mf_tir.longitudinal_friction(FILE, fz)))
@@ -158,6 +159,12 @@ def test_forces_stay_within_the_files_friction(kappa, alpha, fz):
     # peak D_x = μ_x F_z of the pure-slip curve: about 1e-4 F_z in this file
     _, dfz = mf_tir.load_increment(FILE, fz)
     shift = abs(fz * (FILE["PVX1"] + FILE["PVX2"] * float(dfz)) * FILE["LVX"])
+    # and so do the lateral shifts: S_Vy = F_z (p_Vy1 + p_Vy2 df_z) λ_Vy λ_μy (4.E29, γ = 0)
+    # and the κ-induced side force S_Vyκ, at most μ_y F_z |r_Vy1 + r_Vy2 df_z| (4.E66-67):
+    # hypothesis found F_z = 200 N, κ = 0.19, α = 0.03 about 0.2 N beyond the other bounds
+    mu_y = float(mf_tir.lateral_friction(FILE, fz))
+    shift += abs(fz * (FILE["PVY1"] + FILE["PVY2"] * float(dfz)) * FILE["LVY"] * FILE["LMUY"])
+    shift += mu_y * fz * abs(FILE["RVY1"] + FILE["RVY2"] * float(dfz))
     assert math.hypot(float(fx), float(fy)) <= mu * fz * (1 + 1e-9) + shift
     assert abs(float(tire.lateral_force(alpha, fz))) <= float(mf_tir.lateral_friction(FILE, fz)) * fz * (1 + 1e-9)
 
