@@ -7,8 +7,9 @@ Not part of the test suite: timings belong here, not in tests.
 
 The runs share a fresh cache folder (``XDG_CACHE_HOME``): a command's first run validates
 its spec and fills the unit-factor and validated-vehicle caches, the later ones (the median)
-take the vehicle from there, as repeated runs on a spec do. The "first run" rows turn the
-caches off (``VDYN_NO_CACHE=1``): what a spec costs the first time it is run.
+take the vehicle from there, as repeated runs on a spec do. The "new spec" row runs a
+different spec each time (a copy with one more comment line): what a spec costs the first
+time it is run, its units known; the "no cache" row turns both caches off (pint imported).
 
     python tests/benchmark.py [--runs N]
 """
@@ -78,7 +79,8 @@ def main() -> None:
             ("vdyn --version", [VDYN, "--version"], "2x"),
             ("vdyn --help", [VDYN, "--help"], "2x"),
             ("traction, CSV", [VDYN, "traction", sedan, "-f", "csv"], "2.5x"),
-            ("traction, CSV, first run (no cache)", [*NO_CACHE, VDYN, "traction", sedan, "-f", "csv"], ""),
+            ("traction, CSV, new spec", [VDYN, "traction", str(tmp / "new-{run}.toml"), "-f", "csv"], ""),
+            ("traction, CSV, no cache", [*NO_CACHE, VDYN, "traction", sedan, "-f", "csv"], ""),
             (
                 "brake-efficiency, CSV",
                 [VDYN, "brake-efficiency", str(VEHICLES / "gillespie-brake-example.toml"), "-f", "csv"],
@@ -149,10 +151,13 @@ def main() -> None:
         rss: dict[str, float] = {}
         refused: set[str] = set()
         base_times: list[float] = []
-        for _ in range(args.runs):
+        text = Path(sedan).read_text()
+        for i in range(args.runs):
+            (tmp / f"new-{i}.toml").write_text(text + f"# copy {i}\n")
+        for i in range(args.runs):
             for name, argv, _ in cases:
                 base_times.append(run(baseline)[0])
-                t, mb, code = run(argv)
+                t, mb, code = run([a.replace("{run}", str(i)) for a in argv])
                 if code == 2:  # refused before any work (the work budget): say so, not a time
                     refused.add(name)
                 times[name].append(t)
