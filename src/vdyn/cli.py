@@ -656,7 +656,7 @@ class _Stdout:
         """UTF-8 bytes straight to the byte stream under the text one (flushed first, so the
         order of the output is kept); as text where there is none."""
         buffer = getattr(self._stream, "buffer", None)
-        if buffer is None or getattr(self._stream, "encoding", "").lower().replace("-", "") != "utf8":
+        if buffer is None or (getattr(self._stream, "encoding", None) or "").lower().replace("-", "") != "utf8":
             self._call("write", data.decode())
             return
         self._call("flush")
