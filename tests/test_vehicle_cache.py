@@ -212,3 +212,12 @@ def test_old_entries_are_pruned(folder, monkeypatch):
     for i in range(7):
         cache.load_vehicle(SALOON, [f"road.mu={0.5 + 0.01 * i}"])
     assert 3 <= len(entries()) <= 5
+
+
+def test_a_removed_working_directory_only_turns_the_cache_off(tmp_path, folder, monkeypatch):
+    gone = tmp_path / "gone"
+    gone.mkdir()
+    monkeypatch.chdir(gone)
+    gone.rmdir()
+    assert cache.load_vehicle(SALOON, []).name and len(folder) == 1
+    assert cache.load_vehicle(SALOON, []).name and len(folder) == 2  # nothing stored

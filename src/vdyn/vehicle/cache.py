@@ -158,7 +158,10 @@ def load_vehicle(source: str, overrides: list[str]) -> Vehicle:
     spec was validated before, else validated (:func:`vdyn.spec.loader.load_bytes`) and
     stored. Raises :class:`vdyn.errors.InputError` for a bad spec, as the loader does."""
     raw = read_source(source)
-    key = entry_key(raw, source, overrides) if enabled() else ""
+    try:
+        key = entry_key(raw, source, overrides) if enabled() else ""
+    except OSError:  # e.g. the working directory was removed: validate without the cache
+        key = ""
     vehicle = cached_vehicle(key) if key else None
     if vehicle is None:
         from vdyn.spec.loader import load_bytes
