@@ -11,7 +11,7 @@ import pytest
 from tests.conftest import VEHICLES, cli
 
 from vdyn import commands
-from vdyn.spec import loader
+from vdyn.spec import loader, source
 
 RWD = str(VEHICLES / "gillespie-rwd-sedan.toml")
 BRAKE = str(VEHICLES / "gillespie-brake-example.toml")
@@ -280,7 +280,7 @@ def test_a_grid_whose_corners_validate_has_a_valid_interior():
     )
     prepared = loader.prepare_sweep(RWD, [], axes)
     assert prepared is not None and prepared.points == 5 * 3 * 3
-    base = loader.apply_overrides(loader.parse_toml(loader.read_source(RWD), RWD), [], RWD)
+    base = loader.apply_overrides(loader.parse_toml(source.read_source(RWD), RWD), [], RWD)
     import copy
     import itertools
 

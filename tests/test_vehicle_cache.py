@@ -15,7 +15,7 @@ import pytest
 
 from conftest import ROOT, VEHICLES, cli
 from vdyn.errors import InputError
-from vdyn.spec import loader
+from vdyn.spec import loader, source
 from vdyn.vehicle import Vehicle, cache
 
 SALOON = str(VEHICLES / "rrl-lr314-saloon.toml")
@@ -200,7 +200,7 @@ def test_stdin_specs_are_keyed_by_their_bytes(folder, monkeypatch):
     text = (VEHICLES / "gillespie-rwd-sedan.toml").read_text()
     names = []
     for body in (text, text.replace('name = "', 'name = "other ', 1), text):
-        loader.reset_stdin()
+        source.reset_stdin()
         monkeypatch.setattr(sys, "stdin", io.TextIOWrapper(io.BytesIO(body.encode())))
         names.append(cache.load_vehicle("-", []).name)
     assert names[1] == "other " + names[0] and names[2] == names[0]

@@ -11,8 +11,9 @@ from typing import Any
 from vdyn.commands import CALCULATORS, compute, parse_options, vehicle_of
 from vdyn.errors import InputError, Problem
 from vdyn.result import Column, Exact, Result
-from vdyn.spec.loader import LoadedSpec, load_spec, parse_toml, read_source
+from vdyn.spec.loader import LoadedSpec, load_spec, parse_toml
 from vdyn.spec.models import Check
+from vdyn.spec.source import read_source
 
 
 @dataclass

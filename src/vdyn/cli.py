@@ -604,7 +604,7 @@ def tire_fit_command(
     """
     from vdyn.calculators.tire_fit import tire_fit
     from vdyn.render import render
-    from vdyn.spec.loader import read_source
+    from vdyn.spec.source import read_source
 
     fmt = _choice(fmt, FORMATS, "--format")
     units = _choice(units, UNITS, "--units")

@@ -8,8 +8,9 @@ from typing import Any
 from pydantic import BaseModel
 
 from vdyn.quantities import to_si
-from vdyn.spec.loader import parse_toml, read_source, validate_data
+from vdyn.spec.loader import parse_toml, validate_data
 from vdyn.spec.models import Dim, Spec, field_meta, submodel
+from vdyn.spec.source import read_source
 from vdyn.units import QUANTITIES
 
 

@@ -17,7 +17,7 @@ from pydantic import BaseModel, ValidationError
 
 from vdyn.errors import InputError, OptionError, Problem, first_per_key, given
 from vdyn.spec.models import Spec, submodel
-from vdyn.spec.source import MAX_BYTES, read_source, reset_stdin  # noqa: F401 (re-exported)
+from vdyn.spec.source import read_source
 
 #: Deepest nesting of tables and arrays accepted (the format needs 4).
 MAX_DEPTH = 32

@@ -9,9 +9,9 @@ built then from disk and never imports them, the way the unit-factor cache of
 An entry is keyed by a SHA-256 of everything the validation read: the spec's bytes, the
 overrides, the source as given and the working directory (``.tir`` paths resolve against
 them), the Python, numpy and vdyn versions, and a fingerprint of the code that validates
-(size and modification time of every module of the vdyn package, of pydantic and of
-pydantic-core). It also records the size and modification time of every file the spec
-names (``.tir`` files) and is used only while they are unchanged. Only a successful
+(size and modification time of every module of the vdyn package and of the top-level
+modules of pydantic and pydantic-core). It also records the size and modification time of
+every file the spec names (``.tir`` files) and is used only while they are unchanged. Only a successful
 validation is stored: a bad spec is validated, and reported, on every run.
 
 Entries are pickles (written atomically, ``os.replace``) in ``$XDG_CACHE_HOME/vdyn/vehicles``
@@ -47,11 +47,21 @@ def cache_folder() -> str:
     return os.path.join(base, "vdyn", "vehicles")
 
 
+def _stamps(folder: str, files) -> list[bytes]:
+    """``path:size:mtime`` of the modules among ``files`` of ``folder``."""
+    out = []
+    for f in sorted(files):
+        if f.endswith((".py", ".so", ".toml")):
+            st = os.stat(os.path.join(folder, f))
+            out.append(f"{folder}/{f}:{st.st_size}:{st.st_mtime_ns}".encode())
+    return out
+
+
 @lru_cache(maxsize=1)
 def code_fingerprint() -> bytes:
-    """Size and modification time of every module of vdyn, pydantic and pydantic-core, with
-    the Python, numpy and vdyn versions: any change to the code that validates a spec or
-    builds its vehicle gives new keys."""
+    """Size and modification time of every module of vdyn and of the top-level modules of
+    pydantic and pydantic-core (a reinstall rewrites them), with the Python, numpy and vdyn
+    versions: any change to the code that validates a spec or builds its vehicle gives new keys."""
     import importlib.util
 
     import numpy
@@ -59,19 +69,14 @@ def code_fingerprint() -> bytes:
     import vdyn
 
     parts = [FORMAT, sys.version.encode(), numpy.__version__.encode(), vdyn.__version__.encode()]
-    folders = [os.path.dirname(os.path.abspath(vdyn.__file__))]
+    for root, dirs, files in os.walk(os.path.dirname(os.path.abspath(vdyn.__file__))):
+        dirs[:] = sorted(d for d in dirs if d != "__pycache__")
+        parts += _stamps(root, files)
     for name in ("pydantic", "pydantic_core"):
         spec = importlib.util.find_spec(name)
         if spec is not None and spec.origin:
-            folders.append(os.path.dirname(spec.origin))
-    for i, folder in enumerate(folders):
-        # vdyn: every module; pydantic and pydantic-core: the top folder (a reinstall rewrites it)
-        for root, dirs, files in os.walk(folder) if i == 0 else [(folder, [], os.listdir(folder))]:
-            dirs[:] = sorted(d for d in dirs if d != "__pycache__")
-            for f in sorted(files):
-                if f.endswith((".py", ".so", ".toml")):
-                    st = os.stat(os.path.join(root, f))
-                    parts.append(f"{root}/{f}:{st.st_size}:{st.st_mtime_ns}".encode())
+            folder = os.path.dirname(spec.origin)
+            parts += _stamps(folder, os.listdir(folder))
     return b"\n".join(parts)
 
 
