@@ -639,11 +639,12 @@ class _Stdout:
     def __init__(self, stream):
         self._stream = stream
 
-    def _call(self, name: str, *args):
+    def _call(self, name: str, *args, stream=None):
+        """``name(*args)`` of the text stream (or of ``stream``), its failures as OutputError."""
         if self._stream is None:
             raise OutputError(errno.EBADF, "standard output is closed")
         try:
-            return getattr(self._stream, name)(*args)
+            return getattr(self._stream if stream is None else stream, name)(*args)
         except OSError as exc:
             raise OutputError(exc.errno, exc.strerror or str(exc)) from None
         except ValueError as exc:  # I/O operation on closed file
@@ -660,12 +661,7 @@ class _Stdout:
             self._call("write", data.decode())
             return
         self._call("flush")
-        try:
-            buffer.write(data)
-        except OSError as exc:
-            raise OutputError(exc.errno, exc.strerror or str(exc)) from None
-        except ValueError as exc:
-            raise OutputError(errno.EBADF, str(exc)) from None
+        self._call("write", data, stream=buffer)
 
     def flush(self) -> None:
         self._call("flush")
