@@ -303,12 +303,16 @@ class CombinedCurve:
         table[0, :, -1] = xp2[:, -1]  # a query at the last node: held there
         table[1:, :, -1] = 0.0
         table[2, :, -1] = fp2[:, -1]
-        self._table = (keys, table.reshape(6, rows * k), lo, hi, offset, rows, slopes.reshape(xp.shape))
+        # what each row's lookups need, gathered at once: lo, hi, offset, lock angle, sliding force
+        per_row = np.empty((rows, 5))
+        per_row[:, 0], per_row[:, 1], per_row[:, 2] = lo[:, 0], hi[:, 0], offset[:, 0]
+        per_row[:, 3], per_row[:, 4] = self.alpha_lock.reshape(-1), self.sliding.reshape(-1)
+        self._table = (keys, table.reshape(6, rows * k), per_row, rows, slopes.reshape(xp.shape))
         return self._table
 
     def _evaluate(self, q, width):
         """(F_y, locked) at angles ``q`` (the states' shape plus a trailing axis)."""
-        rows = self._tables()[5]
+        rows = self._tables()[3]
         fy, locked = self._evaluate_rows(q.reshape(rows, -1), None)
         fy, locked = fy.reshape(q.shape), locked.reshape(q.shape)
         if width == 1:
@@ -318,17 +322,18 @@ class CombinedCurve:
     def _evaluate_rows(self, q, rows):
         """(F_y, locked) at angles ``q`` (R, K) of the flattened wheel states ``rows`` (all of
         them, in order, when None)."""
-        keys, table, lo, hi, offset, _, _ = self._tables()
-        lock, sliding = self.alpha_lock.reshape(-1), self.sliding.reshape(-1)
+        keys, table, per_row, _, _ = self._tables()
         if rows is not None:
-            lo, hi, offset, lock, sliding = lo[rows], hi[rows], offset[rows], lock[rows], sliding[rows]
+            per_row = np.take(per_row, rows, axis=0)
+        lo, hi, offset = per_row[:, 0:1], per_row[:, 1:2], per_row[:, 2:3]
+        lock, sliding = per_row[:, 3], per_row[:, 4]
         negative = q < 0
         signed = negative.any()
         mag = np.abs(q) if signed else q
         x = np.minimum(np.maximum(mag, lo), hi)
         idx = np.searchsorted(keys, (x + offset).ravel(), side="right")
         idx -= 1
-        c = table[:, idx]
+        c = np.take(table, idx, axis=1)
         t = (x.ravel() - c[0]) * c[1]
         t = np.minimum(np.maximum(t, 0.0), 1.0)
         fy = c[2] + t * (c[3] + t * (c[4] + t * c[5]))
