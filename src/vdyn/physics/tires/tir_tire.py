@@ -394,7 +394,7 @@ class TirCombinedCurve:
         if self.pure:
             fy = self.tire.lateral_force(q, self.fz[..., None])
             return fy, np.zeros(fy.shape, dtype=bool)
-        return self._evaluate(q, self.fy, self.slopes, self.alpha_lock, self.locked_fy, self.scale)
+        return self._evaluate(q, None)
 
     @property
     def rising_end(self):
@@ -414,18 +414,12 @@ class TirCombinedCurve:
         if self.pure:
             fy = self.tire.lateral_force(alphas, self.fz.reshape(-1)[rows][:, None])
             return fy, np.zeros(fy.shape, dtype=bool)
-        n = ALPHA_POINTS
-        return self._evaluate(
-            alphas,
-            self.fy.reshape(-1, n)[rows],
-            self.slopes.reshape(-1, n)[rows],
-            self.alpha_lock.reshape(-1)[rows],
-            self.locked_fy.reshape(-1, n)[rows],
-            self.scale.reshape(-1)[rows],
-        )
+        return self._evaluate(alphas, np.asarray(rows))
 
-    def _evaluate(self, q, fy_nodes, slopes, alpha_lock, locked_fy, scale):
-        """(F_y, locked) at angles ``q`` of wheel states with these node tables."""
+    def _evaluate(self, q, rows):
+        """(F_y, locked) at angles ``q`` of the flattened wheel states ``rows`` ((R, K) angles
+        for R states), or of all states when None (``q`` the states' shape plus a trailing
+        axis): each angle's interval nodes are gathered straight from the tables."""
         mag = np.abs(q)
         tire = self.tire
         tire._clip("ALP", mag, -np.inf, tire.alpha_end)  # beyond the range: the curve is held there
@@ -436,12 +430,15 @@ class TirCombinedCurve:
         t = pos - i
         # the nodes of each angle's interval, gathered from the flattened tables
         n = ALPHA_POINTS
-        lead = np.broadcast_shapes(fy_nodes.shape[:-1], i.shape[:-1])
-        flat = (np.arange(int(np.prod(lead, dtype=int))).reshape(lead + (1,)) * n + i).ravel()
-        nodes, node_slopes = (
-            np.broadcast_to(fy_nodes, lead + (n,)).reshape(-1),
-            np.broadcast_to(slopes, lead + (n,)).reshape(-1),
-        )
+        if rows is None:
+            lead = np.shape(self.fz)
+            first = np.arange(int(np.prod(lead, dtype=int))).reshape(lead + (1,)) * n
+            alpha_lock = self.alpha_lock
+        else:
+            first = rows[:, None] * n
+            alpha_lock = self.alpha_lock.reshape(-1)[rows]
+        flat = (first + i).ravel()
+        nodes, node_slopes = self.fy.reshape(-1), self.slopes.reshape(-1)
         f0, f1 = nodes[flat].reshape(i.shape), nodes[flat + 1].reshape(i.shape)
         m0, m1 = node_slopes[flat].reshape(i.shape) * step, node_slopes[flat + 1].reshape(i.shape) * step
         t2, t3 = t * t, t * t * t
@@ -449,7 +446,10 @@ class TirCombinedCurve:
             q
         )
         locked = mag > alpha_lock[..., None]
-        if np.any(locked):
+        if locked.any():
+            locked_fy, scale = self.locked_fy, self.scale
+            if rows is not None:
+                locked_fy, scale = locked_fy.reshape(-1, n)[rows], scale.reshape(-1)[rows]
             slide = locked_fy * scale[..., None]
             sliding = (np.take_along_axis(slide, i, -1) * (1 - t) + np.take_along_axis(slide, i + 1, -1) * t) * np.sign(
                 q
