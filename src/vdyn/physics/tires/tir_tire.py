@@ -422,7 +422,12 @@ class TirCombinedCurve:
         axis): each angle's interval nodes are gathered straight from the tables."""
         mag = np.abs(q)
         tire = self.tire
-        tire._clip("ALP", mag, -np.inf, tire.alpha_end)  # beyond the range: the curve is held there
+        # beyond the range the curve is held there (recorded for the notes, as _clip does)
+        top = float(np.max(mag, initial=-np.inf))
+        if top > tire.alpha_end:
+            tire._record("ALP", [top], np.max)
+        elif top != top:  # a NaN angle: record exactly what _clip would
+            tire._clip("ALP", mag, -np.inf, tire.alpha_end)
         # the grid is uniform: the interval of each angle is found by division
         step = tire.alpha_end / (ALPHA_POINTS - 1)
         pos = np.minimum(mag, tire.alpha_end) / step
@@ -446,13 +451,9 @@ class TirCombinedCurve:
             q
         )
         locked = mag > alpha_lock[..., None]
-        if locked.any():
-            locked_fy, scale = self.locked_fy, self.scale
-            if rows is not None:
-                locked_fy, scale = locked_fy.reshape(-1, n)[rows], scale.reshape(-1)[rows]
-            slide = locked_fy * scale[..., None]
-            sliding = (np.take_along_axis(slide, i, -1) * (1 - t) + np.take_along_axis(slide, i + 1, -1) * t) * np.sign(
-                q
-            )
-            fy = np.where(locked, sliding, fy)
+        if locked.any():  # sliding: the locked wheel's force, scaled like the nodes
+            scale = (self.scale if rows is None else self.scale.reshape(-1)[rows])[..., None]
+            slide = self.locked_fy.reshape(-1)
+            s0, s1 = slide[flat].reshape(i.shape) * scale, slide[flat + 1].reshape(i.shape) * scale
+            fy = np.where(locked, (s0 * (1 - t) + s1 * t) * np.sign(q), fy)
         return fy, locked
