@@ -33,6 +33,9 @@ VEHICLES = ROOT / "vehicles"
 NO_CACHE = ["/usr/bin/env", "VDYN_NO_CACHE=1"]
 
 
+SLOW = 10.0  # s: a command whose first run takes longer is not repeated
+
+
 def run(argv: list[str]) -> tuple[float, float, int]:
     """(wall time s, peak RSS MB, exit status) of one process."""
     start = time.perf_counter()
@@ -156,6 +159,8 @@ def main() -> None:
             (tmp / f"new-{i}.toml").write_text(text + f"# copy {i}\n")
         for i in range(args.runs):
             for name, argv, _ in cases:
+                if times[name] and times[name][0] > SLOW:
+                    continue  # timed once: its order of magnitude is the point, not its spread
                 base_times.append(run(baseline)[0])
                 t, mb, code = run([a.replace("{run}", str(i)) for a in argv])
                 if code == 2:  # refused before any work (the work budget): say so, not a time
@@ -172,6 +177,8 @@ def main() -> None:
         for name, _, budget in cases:
             t = statistics.median(times[name])
             shown = "refused (work budget)" if name in refused else f"{t:.3f} s"
+            if len(times[name]) == 1 and args.runs > 1:
+                shown += " (1 run)"
             print(f"| {name} | {shown} | {t / base:.1f} | {rss[name]:.0f} MB | {budget} |")
     finally:
         shutil.rmtree(tmp, ignore_errors=True)

@@ -109,6 +109,29 @@ def test_check_options_are_passed_to_the_calculator(tmp_path):
     assert proc.returncode == 2 and "checks[4]" in proc.stderr and "not a number" in proc.stderr
 
 
+def test_check_work_budget_is_per_spec(tmp_path, monkeypatch):
+    """A check of many specs is as many jobs: each spec's distinct calculator runs are priced on
+    their own, so a fleet whose total passes the budget runs, while one spec over it is refused
+    (naming it) before any calculator runs."""
+    from vdyn import commands
+
+    one_run = commands.work("traction", commands.parse_options("traction", {}))
+    monkeypatch.setattr(commands, "WORK_BUDGET", 1.5 * one_run)
+    text = (VEHICLES / "gillespie-rwd-sedan.toml").read_text()  # three checks, one traction run
+    fleet = []
+    for i in range(3):
+        fleet.append(tmp_path / f"car{i}.toml")
+        fleet[-1].write_text(text)
+    code, out, err, _ = cli("check", *fleet, "-f", "csv")
+    assert code == 0, err
+    assert [r["result"] for r in csv.DictReader(io.StringIO(out))] == ["PASS"] * 9
+    heavy = tmp_path / "heavy.toml"  # a second distinct run: two runs on one spec
+    heavy.write_text(text + '\n[[checks]]\nmetric = "traction.mu"\noptions = { mu = 0.8 }\nvalue = 0.8\n')
+    code, out, err, _ = cli("check", fleet[0], heavy, "-f", "csv")
+    assert code == 2 and out == ""
+    assert f"vdyn: check: too much work: the checks of {heavy} need 2 calculator runs" in err
+
+
 def test_schema_validates_every_bundled_vehicle():
     schema = json.loads(vdyn_fast("schema", check=True).stdout)
     validator_class = jsonschema.validators.validator_for(schema)

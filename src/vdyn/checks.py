@@ -259,11 +259,14 @@ def run_checks(
 
 
 def _check_work(per_spec: list[tuple[LoadedSpec, list[Check]]]) -> None:
-    """Refuse, before any calculator runs, checks whose distinct runs exceed the work budget."""
+    """Refuse, before any calculator runs, a spec whose checks' distinct runs exceed the work
+    budget. The budget is per spec: a check of many specs is as many independent jobs, each
+    asked for by name (CI over a fleet of cars), while one spec's checks with huge options
+    (a 1001-point grid on several radii) are the accident the budget is there to stop."""
     from vdyn.commands import WORK_BUDGET, work
 
-    runs: dict[tuple, float] = {}
-    for n, (_spec, checks) in enumerate(per_spec):
+    for spec, checks in per_spec:
+        runs: dict[tuple, float] = {}
         for c in checks:
             command = c.metric.partition(".")[0]
             if command not in CALCULATORS:
@@ -272,20 +275,20 @@ def _check_work(per_spec: list[tuple[LoadedSpec, list[Check]]]) -> None:
                 kwargs = parse_options(command, c.options)
             except InputError:
                 continue  # reported with its key when the checks run
-            runs[(n, command, tuple(sorted((k, repr(v)) for k, v in c.options.items())))] = work(command, kwargs)
-    estimate = sum(runs.values())
-    if estimate > WORK_BUDGET:
-        raise InputError(
-            "vdyn",
-            [
-                Problem(
-                    "check",
-                    f"too much work: {len(runs)} calculator runs are about {estimate / 1000:.0f} s "
-                    f"(expected at most {WORK_BUDGET / 1000:.0f} s: fewer checks with "
-                    "distinct options, or fewer points in their options)",
-                )
-            ],
-        )
+            runs[(command, tuple(sorted((k, repr(v)) for k, v in c.options.items())))] = work(command, kwargs)
+        estimate = sum(runs.values())
+        if estimate > WORK_BUDGET:
+            raise InputError(
+                "vdyn",
+                [
+                    Problem(
+                        "check",
+                        f"too much work: the checks of {spec.source} need {len(runs)} calculator runs, "
+                        f"about {estimate / 1000:.0f} s (expected at most {WORK_BUDGET / 1000:.0f} s per "
+                        "spec: fewer checks with distinct options, or fewer points in their options)",
+                    )
+                ],
+            )
 
 
 def _shown(o: Outcome) -> str:
