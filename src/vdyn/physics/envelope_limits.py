@@ -312,11 +312,18 @@ def _summary(car: Car, radius: float, m_max: float, decels, n_max, why, rest):
 
 def steer_states(car: Car, m, n_max, radius: float, step: float = 0.02):
     """(deceleration, cornering level, state) for levels 0, step, … up to each limit: steer
-    and body slip against cornering (LR 314 Fig. 14); decelerations without a limit skipped."""
-    out = []
-    for mi, top in zip(m, n_max, strict=True):
-        if not np.isfinite(top):
-            continue
-        levels = np.append(np.arange(0.0, top, step), top)
-        out.append((mi, levels, quasi_steady_state(car, np.full_like(levels, mi), levels, radius)))
+    and body slip against cornering (LR 314 Fig. 14); decelerations without a limit skipped.
+    Every deceleration's levels are solved in one batch (a state's answer does not depend
+    on the batch)."""
+    parts = [
+        (mi, np.append(np.arange(0.0, top, step), top)) for mi, top in zip(m, n_max, strict=True) if np.isfinite(top)
+    ]
+    if not parts:
+        return []
+    ms = np.concatenate([np.full_like(levels, mi) for mi, levels in parts])
+    state = quasi_steady_state(car, ms, np.concatenate([levels for _, levels in parts]), radius)
+    out, start = [], 0
+    for mi, levels in parts:
+        out.append((mi, levels, _take(state, slice(start, start + levels.size))))
+        start += levels.size
     return out
