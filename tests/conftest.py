@@ -105,3 +105,45 @@ def no_calculator_runs(monkeypatch):
 
     for name, calculator in list(commands.CALCULATORS.items()):
         monkeypatch.setitem(commands.CALCULATORS, name, dataclasses.replace(calculator, load=forbidden))
+
+
+#: (command, vehicle, options) -> (the Result pickled, the warnings it raised): see :func:`shared_compute`
+_SHARED_RESULTS: dict[bytes, tuple] = {}
+
+
+@pytest.fixture
+def shared_compute(monkeypatch):
+    """Memoise ``vdyn.commands.compute`` (the CLI's, ``check``'s and ``calculate``'s way to a
+    calculator) for this test, per worker: a command run before on a pickle-identical vehicle
+    with the same options returns a fresh copy of that run's Result (unpickled: no test sees
+    another's edits) and re-issues the warnings that run raised. The calculators are
+    deterministic functions of (vehicle, options), so a test asserts on the same numbers;
+    everything around the calculator (loading, validation, a sweep's batch path, rendering,
+    exit codes) still runs. Errors are never stored: an input the calculator refuses is
+    refused again each time. Only for tests that neither replace the calculators nor count or
+    patch what they do."""
+    import pickle
+    import warnings
+
+    from vdyn import checks, commands
+
+    real = commands.compute
+
+    def compute(command, vehicle, kwargs):
+        vehicle = commands.vehicle_of(vehicle)
+        try:
+            key = pickle.dumps((command, vehicle, sorted(kwargs.items())))
+        except (pickle.PicklingError, TypeError, AttributeError):
+            return real(command, vehicle, kwargs)
+        if key not in _SHARED_RESULTS:
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                result = real(command, vehicle, kwargs)
+            _SHARED_RESULTS[key] = (pickle.dumps(result), caught)
+        blob, caught = _SHARED_RESULTS[key]
+        for w in caught:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+        return pickle.loads(blob)
+
+    monkeypatch.setattr(commands, "compute", compute)
+    monkeypatch.setattr(checks, "compute", compute)

@@ -195,7 +195,9 @@ CASES = {
 @pytest.mark.parametrize("units", ["si", "us"])
 @pytest.mark.parametrize("fmt", ["csv", "json"])
 @pytest.mark.parametrize("case", list(CASES))
-def test_array_path_writes_what_the_per_point_path_writes(monkeypatch, case, fmt, units):
+def test_array_path_writes_what_the_per_point_path_writes(monkeypatch, shared_compute, case, fmt, units):
+    # the per-point runs of a case are the same for every format and unit system, and for both
+    # per-point paths when they build the same vehicles: computed once (conftest.shared_compute)
     batch, points, every = three_ways(monkeypatch, *CASES[case], "-f", fmt, "--units", units)
     assert batch[0] == 0 and batch[1]
     assert batch == points == every
@@ -214,7 +216,7 @@ def test_road_load_stopping_and_steering_torque_sweeps_run_as_arrays(monkeypatch
     assert code == 0 and out.count("\n") > 10
 
 
-def test_notes_once_and_empty_cells_as_today(monkeypatch):
+def test_notes_once_and_empty_cells_as_today(monkeypatch, shared_compute):
     (code, out, err), _, _ = three_ways(monkeypatch, *CASES["brake-efficiency, notes and empty cells"], "-f", "csv")
     assert code == 0 and err.count("the rear wheels lift") == 1
     assert ",,,,," in out  # loads, braking coefficients and efficiency left empty where the rear wheels lift
