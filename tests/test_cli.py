@@ -298,7 +298,7 @@ def test_handling_diagram_plot(tmp_path):
     assert out.read_text().lstrip().startswith("<?xml")
 
 
-def test_combined_braking_envelope_outputs(tmp_path):
+def test_combined_braking_envelope_outputs(tmp_path, shared_compute):
     obj = json.loads(vdyn_fast("combined-braking-envelope", LR314, "-f", "json", check=True).stdout)
     assert set(obj["summary"]) >= {
         "max_lateral_acceleration_g",
@@ -339,7 +339,7 @@ REQUIRED = {"stopping": ("--decel", "0.5"), "combined-braking-envelope": ("--dec
 
 
 @pytest.mark.parametrize("command", sorted(CALCULATORS))
-def test_every_calculator_on_every_bundled_vehicle(command, tmp_path):
+def test_every_calculator_on_every_bundled_vehicle(command, tmp_path, shared_compute):
     """Each bundled vehicle (so every tyre model) either runs (valid JSON, no NaN) or names
     what the command lacks."""
     import glob

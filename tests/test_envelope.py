@@ -98,7 +98,7 @@ def test_body_slip_follows_iso_8855_like_understeer():
     assert rows[-1][3] < 0  # near the limit the rear slips out: β < 0
 
 
-def test_saloon_shows_the_papers_four_findings(saloon):
+def test_saloon_shows_the_papers_four_findings(saloon, shared_compute):
     # LR 314 §4.2 and the conclusions, on the bundled car with its rebuilt Fig. 11 tyre:
     s = combined_braking_envelope(load_spec(SALOON)).summary_si()
     # control impossible just beyond m = 0.25
@@ -170,7 +170,7 @@ def test_summary_and_steer_table(saloon):
     assert first[0][2] == pytest.approx(2.44 / 45.8, rel=1e-2)  # Ackermann at n -> 0
 
 
-def test_default_decelerations_stop_where_control_is_impossible():
+def test_default_decelerations_stop_where_control_is_impossible(shared_compute):
     # control ends well inside the default 0 … 0.5 g
     result = combined_braking_envelope(load_spec(SALOON))
     assert all(r[1] is not None for r in result.rows)

@@ -448,7 +448,7 @@ DEMO = [
 
 @pytest.mark.parametrize("columns", ["80", None])
 @pytest.mark.parametrize("args", DEMO, ids=[a[0] for a in DEMO])
-def test_demo_tables_fit_80_columns_with_notes_on_stderr(args, columns, monkeypatch):
+def test_demo_tables_fit_80_columns_with_notes_on_stderr(args, columns, monkeypatch, shared_compute):
     if columns is None:
         monkeypatch.delenv("COLUMNS", raising=False)  # not a terminal: 80
     else:
@@ -465,7 +465,7 @@ def test_demo_tables_fit_80_columns_with_notes_on_stderr(args, columns, monkeypa
         assert line.startswith("note: ")
 
 
-def test_demo_values_all_shown_when_fitted(monkeypatch):
+def test_demo_values_all_shown_when_fitted(monkeypatch, shared_compute):
     """Column groups repeat the key column: every cell of the wide table is in the fitted one."""
     monkeypatch.setenv("COLUMNS", "80")
     fitted = cli("combined-braking-envelope", LR314, "--decels", "0,0.2")[1]

@@ -19,7 +19,7 @@ SAAB = "vehicles/saab-9-3.toml"
 
 
 @pytest.mark.parametrize("path", BUNDLED)
-def test_check_bundled_vehicles_pass(path, tmp_path):
+def test_check_bundled_vehicles_pass(path, tmp_path, shared_compute):
     """Every bundled vehicle's [[checks]] pass (one test per file, so the workers share them)."""
     proc = vdyn_fast("check", path, "--junit", str(tmp_path / "j.xml"))
     assert proc.returncode == 0, proc.stdout + proc.stderr
