@@ -10,6 +10,7 @@ solution of that example (US units: 360.2 in-lb-sec^2, 2290 lb at 26.4 mph, 537 
 
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -309,11 +310,17 @@ def test_power_curve_equals_the_torque_curve_at_the_table_points():
 
 
 # -- invariants ----------------------------------------------------------------------------------
+@functools.cache
+def full_time_0_100_at_mu_3() -> float:
+    """FULL's 0-100 km/h time at mu = 3 (s): the same for every example below, solved once."""
+    return acceleration(spec(FULL), mu=3.0).summary_si()["time_0_100_kph_s"]
+
+
 @settings(max_examples=25, deadline=None)
 @given(st.floats(1.05, 2.0))
 def test_more_torque_is_faster(scale):
     curve = [[w, f"{float(t.split()[0]) * scale} N*m"] for w, t in FULL["engine"]["torque_curve"]]
-    base = acceleration(spec(FULL), mu=3.0).summary_si()["time_0_100_kph_s"]
+    base = full_time_0_100_at_mu_3()
     more = acceleration(spec(with_(FULL, engine__torque_curve=curve)), mu=3.0).summary_si()["time_0_100_kph_s"]
     assert more < base
 
