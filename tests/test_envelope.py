@@ -187,10 +187,16 @@ def test_missing_inputs_are_named():
     assert "mass.cg_height: missing" in text and "brakes.proportioning: missing" in text
 
 
+@pytest.fixture(scope="module")
+def saloon_car():
+    """The saloon's envelope model, built once for the examples below (which only read it)."""
+    return build_car(Vehicle.from_spec(load_spec(SALOON)), None)[0]
+
+
 @settings(max_examples=100, deadline=None)
 @given(m=st.floats(0.0, 0.6), ay=st.floats(0.0, 0.6))
-def test_wheel_loads_sum_to_the_weight(m, ay):
-    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
+def test_wheel_loads_sum_to_the_weight(saloon_car, m, ay):
+    car = saloon_car
     loads = phys.wheel_loads(car, np.array(m * G0), np.array(ay * G0))
     assert sum(float(x) for x in loads) == pytest.approx(car.weight, rel=1e-12)
     assert all(float(x) >= 0 for x in loads)
