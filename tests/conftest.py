@@ -129,16 +129,16 @@ def shared_compute(monkeypatch):
 
     real = commands.compute
 
-    def compute(command, vehicle, kwargs):
+    def compute(command, vehicle, kwargs, **extra):
         vehicle = commands.vehicle_of(vehicle)
         try:
-            key = pickle.dumps((command, vehicle, sorted(kwargs.items())))
+            key = pickle.dumps((command, vehicle, sorted(kwargs.items()), sorted(extra.items())))
         except (pickle.PicklingError, TypeError, AttributeError):
-            return real(command, vehicle, kwargs)
+            return real(command, vehicle, kwargs, **extra)
         if key not in _SHARED_RESULTS:
             with warnings.catch_warnings(record=True) as caught:
                 warnings.simplefilter("always")
-                result = real(command, vehicle, kwargs)
+                result = real(command, vehicle, kwargs, **extra)
             _SHARED_RESULTS[key] = (pickle.dumps(result), caught)
         blob, caught = _SHARED_RESULTS[key]
         for w in caught:

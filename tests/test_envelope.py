@@ -235,3 +235,41 @@ def test_a_bracket_hint_gives_the_slip_angles_of_the_full_scan():
         got = np.stack([hinted["alpha_front"], hinted["alpha_rear"]])
         assert np.array_equal(got, exact, equal_nan=True)
     assert np.isnan(exact).any() and np.isfinite(exact).any()  # both kinds of state are tried
+
+
+def test_a_summary_the_caller_may_not_read_is_solved_only_when_read(monkeypatch):
+    """``compute(..., summary=False)`` (the CLI's CSV, which writes the rows only): the same
+    rows and notes, and a summary solved when first read, once, to the values the rows and
+    summary solved together give; a CSV run solves no summary, JSON solves it with the rows."""
+    import csv
+    import io
+    import pickle
+
+    from conftest import cli
+    from vdyn import commands
+    from vdyn.calculators import envelope as calculator
+    from vdyn.result import DeferredSummary
+
+    calls: list[str] = []
+    for name in ("envelope_summary", "envelope_limits"):
+        real = getattr(calculator, name)
+        monkeypatch.setattr(calculator, name, lambda *a, _r=real, _n=name: calls.append(_n) or _r(*a))
+    spec = load_spec(SALOON)
+    kwargs = commands.parse_options("combined-braking-envelope", {"decels": "0,0.1,0.2"})
+    eager = commands.compute("combined-braking-envelope", spec, kwargs)
+    assert calls == ["envelope_limits"] and type(eager) is not DeferredSummary
+    lazy = commands.compute("combined-braking-envelope", spec, kwargs, summary=False)
+    assert isinstance(lazy, DeferredSummary) and calls == ["envelope_limits"]
+    assert lazy.rows == eager.rows and lazy.notes == eager.notes
+    assert lazy.rows[0][1] == pytest.approx(0.275353, abs=5e-7)
+    assert lazy.summary_si() == eager.summary_si() and calls == ["envelope_limits", "envelope_summary"]
+    assert lazy.summary == eager.summary and len(calls) == 2  # solved once
+    assert pickle.loads(pickle.dumps(lazy)).summary_si() == eager.summary_si()
+    calls.clear()
+    code, out, err, _ = cli("combined-braking-envelope", SALOON, "--decels", "0,0.1,0.2", "-f", "csv")
+    assert code == 0 and calls == []
+    assert [float(r["max_lateral_acceleration_g"]) for r in csv.DictReader(io.StringIO(out))] == [
+        pytest.approx(row[1], abs=5e-7) for row in eager.rows
+    ]
+    code, out, err, _ = cli("combined-braking-envelope", SALOON, "--decels", "0,0.1,0.2", "-f", "json")
+    assert code == 0 and calls == ["envelope_limits"]

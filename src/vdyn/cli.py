@@ -185,6 +185,7 @@ def run(
     check_work(command, kwargs, len(specs) * points, sweeping=bool(sweeps), batch=as_arrays)
     if plot:
         _check_plot(plot)
+    summary = fmt != "csv"  # CSV writes a result's rows, its summary only where it has none
     combos: list | None = None  # the combinations, built where a sweep runs point by point
     results, bad = [], False
     for source in specs:
@@ -192,7 +193,7 @@ def run(
             if not axes:  # one run: the vehicle validated before, or validated now
                 from vdyn.vehicle.cache import load_vehicle
 
-                results.append(compute(command, load_vehicle(source, overrides or []), kwargs))
+                results.append(compute(command, load_vehicle(source, overrides or []), kwargs, summary=summary))
                 continue
             from vdyn.spec.loader import load_variants, prepare_sweep
 
@@ -208,7 +209,7 @@ def run(
             for loaded, combo in variants:
                 if isinstance(loaded, InputError):
                     raise loaded
-                result = compute(command, loaded, kwargs)
+                result = compute(command, loaded, kwargs, summary=summary)
                 result.context = context_columns(loaded, combo)
                 results.append(result)
         except InputError as exc:

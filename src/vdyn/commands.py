@@ -69,6 +69,9 @@ class Calculator:
     plot: bool = False  # offers --plot FILE
     #: the calculator's batch form for sweeps (:mod:`vdyn.batch`): returns it, or None
     batch: Callable[[], Callable[..., Any]] | None = None
+    #: takes ``summary=False``: the caller may not read the summary, so it is solved only
+    #: when read (:class:`vdyn.result.DeferredSummary`) instead of with the rows
+    defers_summary: bool = False
 
     @property
     def function(self) -> Callable[..., Any]:
@@ -283,6 +286,7 @@ CALCULATORS: dict[str, Calculator] = {
             ),
         },
         Cost(1100.0, 12.0, "decels", 51),
+        defers_summary=True,
         short_help="Cornering while braking: spin or plough limits.",
         help="Maximum cornering while braking on a constant radius: four wheels, combined slip, spin or plough "
         "(LR 314 §4).",
@@ -778,13 +782,17 @@ def vehicle_of(spec_or_vehicle):
     return spec_or_vehicle if isinstance(spec_or_vehicle, Vehicle) else Vehicle.from_spec(spec_or_vehicle)
 
 
-def compute(command: str, vehicle, kwargs: dict[str, Any]):
+def compute(command: str, vehicle, kwargs: dict[str, Any], *, summary: bool = True):
     """Run one calculator on one vehicle (or loaded spec): spec-dependent checks first, clear
-    messages after."""
+    messages after. ``summary=False``: the caller may not read the result's summary (a
+    calculator that ``defers_summary`` then solves it only when read; the values are the same)."""
     vehicle = vehicle_of(vehicle)
     precheck(command, vehicle, kwargs)
+    calculator = CALCULATORS[command]
+    if not summary and calculator.defers_summary:
+        kwargs = {**kwargs, "summary": False}
     try:
-        return CALCULATORS[command].function(vehicle, **kwargs)
+        return calculator.function(vehicle, **kwargs)
     except InputError as exc:
         raise _explain(exc) from None
 

@@ -64,3 +64,25 @@ class Result:
     def summary_si(self) -> dict[str, Any]:
         """Summary keyed by SI names (the metric names ``check`` uses)."""
         return {c.key("si"): c.display(v, "si") for c, v in self.summary}
+
+
+class DeferredSummary(Result):
+    """A :class:`Result` whose summary is solved when first read: given as a callable that
+    returns the summary list. For a calculator whose summary costs as much as its rows,
+    asked by a caller that may not read it (CSV writes the rows only); whoever reads it gets
+    the same values, solved then."""
+
+    @property
+    def summary(self) -> list[tuple[Column, Any]]:
+        value = self.__dict__["_summary"]
+        if callable(value):
+            value = self.__dict__["_summary"] = value()
+        return value
+
+    @summary.setter
+    def summary(self, value) -> None:
+        self.__dict__["_summary"] = value
+
+    def __getstate__(self):
+        self.summary  # noqa: B018 — solved before pickling (the callable is a closure)
+        return self.__dict__

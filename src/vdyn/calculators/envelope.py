@@ -18,8 +18,8 @@ from vdyn.calculators.cornering import (
 from vdyn.calculators.needs import AXLE_LOADS, Need, known, require
 from vdyn.physics import envelope as phys
 from vdyn.physics.aero import air_drag_factor, drive_front_share
-from vdyn.physics.envelope_limits import envelope_limits, steer_states
-from vdyn.result import Column, Result
+from vdyn.physics.envelope_limits import envelope_limits, envelope_summary, max_cornering, steer_states
+from vdyn.result import Column, DeferredSummary, Result
 from vdyn.units import in_g
 from vdyn.vehicle import Vehicle
 
@@ -124,12 +124,32 @@ def raise_missing(vehicle: Vehicle, key: str, expected: str) -> NoReturn:
 
 
 def combined_braking_envelope(
-    vehicle: Vehicle, *, mu: float | None, radius: float, decels: list[float] | None, table: str
+    vehicle: Vehicle,
+    *,
+    mu: float | None,
+    radius: float,
+    decels: list[float] | None,
+    table: str,
+    summary: bool = True,
 ) -> Result:
+    """The envelope's rows and summary (LR 314 §4); ``summary=False``: the summary, about half
+    the work, is solved only if the result's summary is read (the same values, solved alone:
+    :func:`vdyn.physics.envelope_limits.envelope_summary`)."""
     car, notes = build_car(vehicle, mu)
     user_decels = decels is not None
     m = in_g(np.asarray(decels, dtype=float)) if user_decels else np.asarray(DEFAULT_DECELS_G)
-    n_max, why, state, ok, values = envelope_limits(car, m, radius)
+    # a .tir tyre notes the ranges its evaluations clamped, the summary's included: solved now
+    summary = summary or any(hasattr(t, "range_notes") for t in (car.front, car.rear))
+    if summary:
+        n_max, why, state, ok, values = envelope_limits(car, m, radius)
+        solved = summarise(values, radius)
+    else:
+        n_max, why, state, ok = max_cornering(car, m, radius)
+        decels_g, n_all, why_all = m, n_max, why  # the whole rows, as the summary search takes them
+
+        def solved():
+            return summarise(envelope_summary(car, radius, decels_g, n_all, why_all), radius)
+
     if not user_decels and not ok.all():
         stop = int(np.argmin(ok))
         m, n_max, why, ok = m[:stop], n_max[:stop], why[:stop], ok[:stop]
@@ -140,11 +160,11 @@ def combined_braking_envelope(
     if not np.all(state["converged"] | ~ok):
         notes.append("the δ, β iteration did not converge at some limits")
 
-    summary = summarise(values, radius)
+    kind = Result if summary else DeferredSummary
     notes.extend(tir_notes(front=car.front, rear=car.rear))  # ---- tir ----
     if table == "steer":
         rows = steer_rows(car, m, n_max, radius)
-        return Result("combined-braking-envelope", vehicle.name, vehicle.source, summary, STEER_COLUMNS, rows, notes)
+        return kind("combined-braking-envelope", vehicle.name, vehicle.source, solved, STEER_COLUMNS, rows, notes)
     rows = []
     for i in range(m.size):
         if not ok[i]:
@@ -166,7 +186,7 @@ def combined_braking_envelope(
                 *bfc,
             ]
         )
-    result = Result("combined-braking-envelope", vehicle.name, vehicle.source, summary, COLUMNS, rows, notes)
+    result = kind("combined-braking-envelope", vehicle.name, vehicle.source, solved, COLUMNS, rows, notes)
     result.plot_data = {"decel": m, "n": n_max, "limit": why, "radius": radius}
     return result
 
