@@ -273,3 +273,54 @@ def test_a_summary_the_caller_may_not_read_is_solved_only_when_read(monkeypatch)
     ]
     code, out, err, _ = cli("combined-braking-envelope", SALOON, "--decels", "0,0.1,0.2", "-f", "json")
     assert code == 0 and calls == ["envelope_limits"]
+
+
+def test_check_solves_only_the_summary_metrics_it_reads(monkeypatch):
+    """``check`` asks for no rows, and the envelope solves a metric only when it is read: the
+    constant-speed limit is the limit at m = 0 alone, the largest deceleration its own
+    search, and the other metrics then solve the rest of the summary from those two (the
+    m = 0 limit and the deceleration search are not solved again). Every value is the one
+    the summary solved with the rows gives."""
+    from vdyn.checks import Evaluator
+    from vdyn.physics import envelope_limits as limits
+
+    spec = load_spec(SALOON)
+    reference = combined_braking_envelope(spec, decels=[0.2 * G0]).summary_si()
+    calls: list[tuple] = []
+    for name in ("max_cornering", "max_controllable_deceleration", "_summary"):
+        real = getattr(limits, name)
+
+        def record(car, *args, _real=real, _name=name):
+            first = np.asarray(args[0]) if _name == "max_cornering" else None
+            calls.append((_name, None if first is None else first.tolist()))
+            return _real(car, *args)
+
+        monkeypatch.setattr(limits, name, record)
+    metrics = Evaluator().summary(spec, "combined-braking-envelope", {})
+    assert list(metrics) == list(reference) and calls == []  # the keys, nothing solved
+    assert metrics["max_lateral_acceleration_g"] == reference["max_lateral_acceleration_g"]
+    assert calls == [("max_cornering", [0.0])]
+    assert metrics["max_deceleration_g"] == reference["max_deceleration_g"]
+    assert calls[1:] == [("max_controllable_deceleration", None)]
+    assert metrics["spin_to_plough_deceleration_g"] == reference["spin_to_plough_deceleration_g"]
+    assert [c[0] for c in calls[2:4]] == ["_summary", "max_cornering"]
+    assert calls[3][1][0] == pytest.approx(0.01)  # the grid after m = 0, whose limit is reused
+    assert all(c[0] != "max_controllable_deceleration" for c in calls[2:])
+    for key in reference:
+        assert metrics[key] == reference[key], key
+    assert 0.25 < metrics["max_deceleration_g"] < 0.29 and metrics["radius_m"] == 45.8
+
+
+def test_a_summary_only_handling_diagram_solves_no_rows():
+    """``compute(..., rows=False)`` (``check``, ``snapshot``): the handling diagram's summary,
+    the same values, and no rows."""
+    from vdyn import commands
+
+    spec = load_spec(SALOON)
+    kwargs = commands.parse_options("handling-diagram", {"radius": "45.8 m"})  # as the spec's checks
+    full = commands.compute("handling-diagram", spec, kwargs)
+    alone = commands.compute("handling-diagram", spec, kwargs, rows=False)
+    assert alone.rows == [] and full.rows
+    assert alone.summary_si() == full.summary_si()
+    s = alone.summary_si()  # the spec pins 0.2722 ± 0.002 g and spin
+    assert s["max_lateral_acceleration_g"] == pytest.approx(0.2722, abs=0.002) and s["limit_behaviour"] == "spin"

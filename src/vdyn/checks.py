@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import os
 import sys
+from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -72,21 +73,22 @@ def passes(c: Check, value: Any) -> bool:
 class Evaluator:
     """Runs each calculator at most once per spec and option set."""
 
-    def __init__(self):
-        self._cache: dict[tuple, dict[str, Any]] = {}
+    def __init__(self) -> None:
+        self._cache: dict[tuple, Mapping[str, Any]] = {}
         self._vehicles: dict[int, Any] = {}
 
-    def summary(self, loaded: LoadedSpec, command: str, options: dict[str, Any]) -> dict[str, Any]:
+    def summary(self, loaded: LoadedSpec, command: str, options: dict[str, Any]) -> Mapping[str, Any]:
         key = (id(loaded), command, tuple(sorted((k, repr(v)) for k, v in options.items())))
         if key not in self._cache:
             kwargs = parse_options(command, options)
             if id(loaded) not in self._vehicles:  # one vehicle per spec, for all its checks
                 self._vehicles[id(loaded)] = vehicle_of(loaded)
-            self._cache[key] = compute(command, self._vehicles[id(loaded)], kwargs).summary_si()
+            # only the metrics looked up are solved, and no rows
+            self._cache[key] = compute(command, self._vehicles[id(loaded)], kwargs, rows=False).metrics_si()
         return self._cache[key]
 
 
-def _metric_problem(metric: str, known: dict[str, Any] | None, where: str) -> Problem:
+def _metric_problem(metric: str, known: Mapping[str, Any] | None, where: str) -> Problem:
     if known is None:
         return Problem(
             where,
@@ -423,7 +425,7 @@ def snapshot_toml(specs: list[str], overrides: list[str], rel_tolerance: float, 
         vehicle = vehicle_of(load_spec(source, overrides))
         for command in chosen:
             try:
-                summary = compute(command, vehicle, parse_options(command, {})).summary_si()
+                summary = compute(command, vehicle, parse_options(command, {}), rows=False).summary_si()
             except InputError:
                 if commands:  # asked for explicitly: say why it cannot run
                     raise

@@ -72,6 +72,9 @@ class Calculator:
     #: takes ``summary=False``: the caller may not read the summary, so it is solved only
     #: when read (:class:`vdyn.result.DeferredSummary`) instead of with the rows
     defers_summary: bool = False
+    #: takes ``solve_rows=False``: the caller reads only summary metrics (``check``, ``snapshot``),
+    #: so the rows are not solved (nor, where the calculator can, the metrics not read)
+    summary_alone: bool = False
 
     @property
     def function(self) -> Callable[..., Any]:
@@ -252,6 +255,7 @@ CALCULATORS: dict[str, Calculator] = {
             ),
         },
         Cost(600.0, 0.5, "levels", 150),
+        summary_alone=True,
         short_help="Nonlinear handling: limit, plough or spin.",
         help="Non-linear steady-state handling: psi–alpha curves, limit, plough or spin (Harris & Riley LR 314 §3).",
         example="vdyn handling-diagram vehicles/saab-9-3.toml --radius 100 --plot psi.png",
@@ -287,6 +291,7 @@ CALCULATORS: dict[str, Calculator] = {
         },
         Cost(1100.0, 12.0, "decels", 51),
         defers_summary=True,
+        summary_alone=True,
         short_help="Cornering while braking: spin or plough limits.",
         help="Maximum cornering while braking on a constant radius: four wheels, combined slip, spin or plough "
         "(LR 314 §4).",
@@ -782,15 +787,19 @@ def vehicle_of(spec_or_vehicle):
     return spec_or_vehicle if isinstance(spec_or_vehicle, Vehicle) else Vehicle.from_spec(spec_or_vehicle)
 
 
-def compute(command: str, vehicle, kwargs: dict[str, Any], *, summary: bool = True):
+def compute(command: str, vehicle, kwargs: dict[str, Any], *, summary: bool = True, rows: bool = True):
     """Run one calculator on one vehicle (or loaded spec): spec-dependent checks first, clear
     messages after. ``summary=False``: the caller may not read the result's summary (a
-    calculator that ``defers_summary`` then solves it only when read; the values are the same)."""
+    calculator that ``defers_summary`` then solves it only when read; the values are the same).
+    ``rows=False``: the caller reads only summary metrics, through :meth:`Result.metrics_si`
+    (a calculator that is ``summary_alone`` then solves no rows; the metrics are the same)."""
     vehicle = vehicle_of(vehicle)
     precheck(command, vehicle, kwargs)
     calculator = CALCULATORS[command]
     if not summary and calculator.defers_summary:
         kwargs = {**kwargs, "summary": False}
+    if not rows and calculator.summary_alone:
+        kwargs = {**kwargs, "solve_rows": False}
     try:
         return calculator.function(vehicle, **kwargs)
     except InputError as exc:

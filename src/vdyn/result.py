@@ -7,6 +7,7 @@ display unit and a key suffix, so no calculator ever formats a number.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -65,24 +66,67 @@ class Result:
         """Summary keyed by SI names (the metric names ``check`` uses)."""
         return {c.key("si"): c.display(v, "si") for c, v in self.summary}
 
+    def metrics_si(self) -> Mapping[str, Any]:
+        """:meth:`summary_si` for a caller that reads only some metrics (``check``): a
+        :class:`DeferredSummary` solves each value only when it is looked up."""
+        return self.summary_si()
+
+
+class Later:
+    """A summary value solved only when it is read: ``Later(solve)`` is ``solve()``. Values
+    that share a computation share a cached function (:func:`functools.cache`), so a
+    calculator can group its metrics by the computation each needs."""
+
+    __slots__ = ("solve",)
+
+    def __init__(self, solve: Callable[[], Any]):
+        self.solve = solve
+
+    def __call__(self) -> Any:
+        return self.solve()
+
+
+def _resolved(value: Any) -> Any:
+    return value() if isinstance(value, Later) else value
+
 
 class DeferredSummary(Result):
-    """A :class:`Result` whose summary is solved when first read: given as a callable that
-    returns the summary list. For a calculator whose summary costs as much as its rows,
-    asked by a caller that may not read it (CSV writes the rows only); whoever reads it gets
-    the same values, solved then."""
+    """A :class:`Result` whose summary values may be :class:`Later`, each solved when first
+    read. For a calculator whose summary costs as much as its rows, asked by a caller that
+    may not read it (CSV writes the rows only), or that reads only some of its metrics
+    (``check``: :meth:`metrics_si`); whoever reads a value gets the one solved then."""
 
     @property
     def summary(self) -> list[tuple[Column, Any]]:
-        value = self.__dict__["_summary"]
-        if callable(value):
-            value = self.__dict__["_summary"] = value()
-        return value
+        entries = self.__dict__["_summary"]
+        if any(isinstance(v, Later) for _, v in entries):
+            entries = self.__dict__["_summary"] = [(c, _resolved(v)) for c, v in entries]
+        return entries
 
     @summary.setter
     def summary(self, value) -> None:
         self.__dict__["_summary"] = value
 
+    def metrics_si(self) -> Mapping[str, Any]:
+        return _LazyMetrics(self.__dict__["_summary"])
+
     def __getstate__(self):
-        self.summary  # noqa: B018 — solved before pickling (the callable is a closure)
+        self.summary  # noqa: B018 — solved before pickling (the solves are closures)
         return self.__dict__
+
+
+class _LazyMetrics(Mapping):
+    """:meth:`Result.summary_si` that solves a value only when it is looked up."""
+
+    def __init__(self, entries: list[tuple[Column, Any]]):
+        self._entries = {c.key("si"): (c, v) for c, v in entries}
+
+    def __getitem__(self, key: str) -> Any:
+        column, value = self._entries[key]
+        return column.display(_resolved(value), "si")
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._entries)
+
+    def __len__(self) -> int:
+        return len(self._entries)

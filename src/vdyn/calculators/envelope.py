@@ -3,6 +3,7 @@ radius while braking steadily, and how control is lost (Harris & Riley LR 314 §
 
 from __future__ import annotations
 
+from functools import cache, partial
 from typing import NoReturn
 
 import numpy as np
@@ -18,8 +19,15 @@ from vdyn.calculators.cornering import (
 from vdyn.calculators.needs import AXLE_LOADS, Need, known, require
 from vdyn.physics import envelope as phys
 from vdyn.physics.aero import air_drag_factor, drive_front_share
-from vdyn.physics.envelope_limits import envelope_limits, envelope_summary, max_cornering, steer_states
-from vdyn.result import Column, DeferredSummary, Result
+from vdyn.physics.envelope_limits import (
+    SUMMARY_KEYS,
+    envelope_limits,
+    envelope_summary,
+    max_cornering,
+    steer_states,
+    summary_metrics,
+)
+from vdyn.result import Column, DeferredSummary, Later, Result
 from vdyn.units import in_g
 from vdyn.vehicle import Vehicle
 
@@ -131,11 +139,25 @@ def combined_braking_envelope(
     decels: list[float] | None,
     table: str,
     summary: bool = True,
+    solve_rows: bool = True,
 ) -> Result:
     """The envelope's rows and summary (LR 314 §4); ``summary=False``: the summary, about half
     the work, is solved only if the result's summary is read (the same values, solved alone:
-    :func:`vdyn.physics.envelope_limits.envelope_summary`)."""
+    :func:`vdyn.physics.envelope_limits.envelope_summary`). ``solve_rows=False``: the caller reads
+    only some summary metrics (``check``): no rows, and each metric solved when it is read,
+    the constant-speed limit and the largest deceleration each on its own (a small part of
+    the work), the others by the whole summary (the same values as with the rows)."""
     car, notes = build_car(vehicle, mu)
+    if not solve_rows:
+        return DeferredSummary(
+            "combined-braking-envelope",
+            vehicle.name,
+            vehicle.source,
+            summarise({name: Later(f) for name, f in summary_metrics(car, radius).items()}, radius),
+            COLUMNS,
+            [],
+            notes,
+        )
     user_decels = decels is not None
     m = in_g(np.asarray(decels, dtype=float)) if user_decels else np.asarray(DEFAULT_DECELS_G)
     # a .tir tyre notes the ranges its evaluations clamped, the summary's included: solved now
@@ -146,9 +168,8 @@ def combined_braking_envelope(
     else:
         n_max, why, state, ok = max_cornering(car, m, radius)
         decels_g, n_all, why_all = m, n_max, why  # the whole rows, as the summary search takes them
-
-        def solved():
-            return summarise(envelope_summary(car, radius, decels_g, n_all, why_all), radius)
+        whole = cache(lambda: envelope_summary(car, radius, decels_g, n_all, why_all))
+        solved = summarise({name: Later(partial(_entry, whole, name)) for name in SUMMARY_KEYS}, radius)
 
     if not user_decels and not ok.all():
         stop = int(np.argmin(ok))
@@ -191,19 +212,18 @@ def combined_braking_envelope(
     return result
 
 
+#: The summary metrics' kinds (physics: :func:`vdyn.physics.envelope_limits.envelope_summary`).
+KINDS = {"max_deceleration_share_at_10pct_lateral_loss": "number"}
+
+
+def _entry(solve, name: str):
+    return solve()[name]
+
+
 def summarise(values, radius: float):
-    """The summary as result columns (physics: :func:`vdyn.physics.envelope_limits.envelope_summary`,
-    here solved with the rows by :func:`vdyn.physics.envelope_limits.envelope_limits`)."""
-    return [
-        (Column("max_lateral_acceleration", "acceleration"), values["max_lateral_acceleration"]),
-        (Column("max_deceleration", "acceleration"), values["max_deceleration"]),
-        (Column("deceleration_at_10pct_lateral_loss", "acceleration"), values["deceleration_at_10pct_lateral_loss"]),
-        (
-            Column("max_deceleration_share_at_10pct_lateral_loss"),
-            values["max_deceleration_share_at_10pct_lateral_loss"],
-        ),
-        (Column("spin_to_plough_deceleration", "acceleration"), values["spin_to_plough_deceleration"]),
-        (Column("radius", "length"), radius),
+    """The summary as result columns: ``values`` by metric name (SI values, or :class:`Later`)."""
+    return [(Column(name, KINDS.get(name, "acceleration")), values[name]) for name in SUMMARY_KEYS] + [
+        (Column("radius", "length"), radius)
     ]
 
 

@@ -123,7 +123,10 @@ def handling_diagram(
     speed: float | None,
     table: str,
     drive: bool,
+    solve_rows: bool = True,
 ) -> Result:
+    """The handling diagram's rows (or ψ–α table) and summary (LR 314 §3); ``solve_rows=False``:
+    the caller reads only the summary (``check``), so neither rows nor plot data are solved."""
     if radius is not None and speed is not None:
         from vdyn.errors import OptionError
 
@@ -145,6 +148,8 @@ def handling_diagram(
     ]
     if axle == "both":
         notes.append(f"both axles saturate within {BOTH_AXLES_TOLERANCE:g} g of each other: limit_axle both")
+    if not solve_rows:
+        return Result("handling-diagram", vehicle.name, vehicle.source, summary, HANDLING_COLUMNS, [], notes)
     psi = psi_rows(model, limit)
     curve_y = np.linspace(0.0, limit, 60)[1:-1]
     cf, cr = model.front.slip(curve_y), model.rear.slip(curve_y)

@@ -4,6 +4,9 @@ the envelope's summary metrics, all solved here (vectorised over decelerations).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from functools import cache
+
 import numpy as np
 
 from vdyn import G0
@@ -228,6 +231,49 @@ def envelope_summary(car: Car, radius: float, decels, n_max, why) -> dict[str, f
     largest deceleration that is, and where the limit changes from spin to plough. Each
     crossing is bracketed on a fixed 0.01 g grid (the rows are reused where they are its
     first points) and refined on sub-grids, all crossings in one solve."""
+    m_max = max_controllable_deceleration(car, radius)
+    return _summary(car, radius, m_max, np.asarray(decels, dtype=float), n_max, why, None)
+
+
+def summary_metrics(car: Car, radius: float) -> dict[str, Callable[[], float | None]]:
+    """:func:`envelope_summary` without rows as a function per metric, each solving only what
+    it needs when first called (and keeping it): the constant-speed limit solves the summary
+    grid's first point (m = 0) alone, the largest controllable deceleration its own search
+    (:func:`max_controllable_deceleration`), and the other metrics the rest of the summary
+    from those two. The same values as :func:`envelope_summary` (a deceleration's limit does
+    not depend on the others solved with it)."""
+    zero = cache(lambda: max_cornering(car, np.zeros(1), radius))  # the limit at m = 0
+    m_max = cache(lambda: max_controllable_deceleration(car, radius))
+
+    @cache
+    def rest() -> dict[str, float | None]:
+        n, why = zero()[:2]
+        return _summary(car, radius, m_max(), np.zeros(1), n, why, None)
+
+    def metric(name: str) -> Callable[[], float | None]:
+        return lambda: rest()[name]
+
+    out = {name: metric(name) for name in SUMMARY_KEYS[2:]}
+    out["max_lateral_acceleration"] = lambda: _acceleration(float(zero()[0][0]))
+    out["max_deceleration"] = lambda: m_max() * G0
+    return out
+
+
+#: The keys of :func:`envelope_summary`, in order.
+SUMMARY_KEYS = (
+    "max_lateral_acceleration",
+    "max_deceleration",
+    "deceleration_at_10pct_lateral_loss",
+    "max_deceleration_share_at_10pct_lateral_loss",
+    "spin_to_plough_deceleration",
+)
+
+
+def max_controllable_deceleration(car: Car, radius: float) -> float:
+    """The summary's largest controllable deceleration (in g), solved alone: the last level
+    of a 61-point scan of m at a vanishing cornering level (n = 0), then three rounds of 10,
+    before control fails (:func:`vdyn.physics.solve.first_failure`); the scan's top,
+    1.5·μ, where it never does. The same as the shared solve of :func:`envelope_limits`."""
     top = 1.5 * max(car.front.mu, car.rear.mu)
     m_max = first_failure(
         lambda ms: feasible(quasi_steady_state(car, np.asarray(ms), np.zeros(np.shape(ms)), radius)),
@@ -237,7 +283,12 @@ def envelope_summary(car: Car, radius: float, decels, n_max, why) -> dict[str, f
         rounds=3,
         refine=10,
     )
-    return _summary(car, radius, top if m_max is None else m_max, np.asarray(decels, dtype=float), n_max, why, None)
+    return top if m_max is None else m_max
+
+
+def _acceleration(n: float) -> float | None:
+    """A level in g as m/s², None where there is none (NaN)."""
+    return n * G0 if np.isfinite(n) else None
 
 
 def _summary_grid(m_max: float):
@@ -302,7 +353,7 @@ def _summary(car: Car, radius: float, m_max: float, decels, n_max, why, rest):
                 switch = 0.5 * (pts[j - 1] + pts[j])
     share = None if m10 is None or m_max <= 0 else m10 / m_max
     return {
-        "max_lateral_acceleration": n0 * G0 if np.isfinite(n0) else None,  # m/s², at zero deceleration
+        "max_lateral_acceleration": _acceleration(n0),  # m/s², at zero deceleration
         "max_deceleration": m_max * G0,
         "deceleration_at_10pct_lateral_loss": None if m10 is None else m10 * G0,
         "max_deceleration_share_at_10pct_lateral_loss": share,
