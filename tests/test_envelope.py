@@ -297,7 +297,8 @@ def test_check_solves_only_the_summary_metrics_it_reads(monkeypatch):
 
         monkeypatch.setattr(limits, name, record)
     metrics = Evaluator().summary(spec, "combined-braking-envelope", {})
-    assert list(metrics) == list(reference) and calls == []  # the keys, nothing solved
+    assert list(metrics) == list(reference) and "max_deceleration_g" in metrics and "x" not in metrics
+    assert calls == []  # the keys are known, nothing is solved
     assert metrics["max_lateral_acceleration_g"] == reference["max_lateral_acceleration_g"]
     assert calls == [("max_cornering", [0.0])]
     assert metrics["max_deceleration_g"] == reference["max_deceleration_g"]

@@ -125,6 +125,9 @@ class _LazyMetrics(Mapping):
         column, value = self._entries[key]
         return column.display(_resolved(value), "si")
 
+    def __contains__(self, key: object) -> bool:  # a key is known without solving its value
+        return key in self._entries
+
     def __iter__(self) -> Iterator[str]:
         return iter(self._entries)
 
