@@ -253,7 +253,7 @@ def summary_metrics(car: Car, radius: float) -> dict[str, Callable[[], float | N
     def metric(name: str) -> Callable[[], float | None]:
         return lambda: rest()[name]
 
-    out = {name: metric(name) for name in SUMMARY_KEYS[2:]}
+    out = {name: metric(name) for name in SUMMARY_KEYS}
     out["max_lateral_acceleration"] = lambda: _acceleration(float(zero()[0][0]))
     out["max_deceleration"] = lambda: m_max() * G0
     return out
