@@ -325,3 +325,46 @@ def test_a_summary_only_handling_diagram_solves_no_rows():
     assert alone.summary_si() == full.summary_si()
     s = alone.summary_si()  # the spec pins 0.2722 ± 0.002 g and spin
     assert s["max_lateral_acceleration_g"] == pytest.approx(0.2722, abs=0.002) and s["limit_behaviour"] == "spin"
+
+
+def test_a_closed_bracket_is_not_refined(monkeypatch):
+    """A deceleration at which no cornering level is controllable (its bracket is [0, 0]) is
+    not solved again in the refinement rounds: its one state, (m, 0), is solved once, in the
+    coarse scan. The limits are those of each deceleration searched alone."""
+    from vdyn.physics import envelope_limits as limits
+
+    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
+    asked: list[tuple[float, float]] = []
+    real = limits.quasi_steady_state
+
+    def record(car, m, n, radius, **kwargs):
+        asked.extend(zip(np.ravel(m).tolist(), np.ravel(n).tolist(), strict=True))
+        return real(car, m, n, radius, **kwargs)
+
+    monkeypatch.setattr(limits, "quasi_steady_state", record)
+    n, why, _, ok = limits.max_cornering(car, np.array([0.1, 0.6]), 45.8)
+    assert ok.tolist() == [True, False] and math.isnan(n[1]) and why[1] in ("plough", "spin")
+    assert asked.count((0.6, 0.0)) == 1
+    assert sum(m == 0.6 for m, _ in asked) == 13  # the coarse scan only
+    monkeypatch.setattr(limits, "quasi_steady_state", real)
+    alone = limits.max_cornering(car, np.array([0.1]), 45.8)
+    assert n[0] == alone[0][0] and why[0] == alone[1][0]
+    state = phys.quasi_steady_state(car, 0.6, 0.0, 45.8)
+    assert why[1] == phys.failure(state)
+
+
+def test_no_stability_slope_where_an_axle_has_no_slip_angle():
+    """The stability slopes (eq. 33) are solved only where both axles have a slip angle; where
+    one has none they are NaN (the state is not controllable either way), elsewhere the same
+    as solved in a batch of such states alone."""
+    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
+    m, n = np.array([0.1, 0.6, 0.1]), np.array([0.2, 0.5, 0.26])
+    state = phys.quasi_steady_state(car, m, n, 45.8)
+    none = ~(np.isfinite(state["alpha_front"]) & np.isfinite(state["alpha_rear"]))
+    assert none.tolist() == [False, True, False]
+    assert np.isnan(state["slope_front"][1]) and np.isnan(state["slope_rear"][1])
+    assert not state["stable"][1] and not phys.feasible(state)[1] and phys.failure(state)[1] != ""
+    alone = phys.quasi_steady_state(car, m[[0, 2]], n[[0, 2]], 45.8)
+    for key in ("slope_front", "slope_rear", "stable"):
+        assert state[key][[0, 2]].tolist() == alone[key].tolist()
+    assert np.all(state["slope_front"][[0, 2]] > 0)

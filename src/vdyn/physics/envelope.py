@@ -535,21 +535,26 @@ class _FinalStates:
         self.locked[:, g] = locked[..., 2]
 
     def finish(self, car: Car, m, n, radius) -> None:
-        """The stability slopes of every state (:func:`slopes_along_solution`, the states'
-        moved curves built together, CHUNK at a time)."""
-        alpha = np.nan_to_num(np.stack([self.alpha_front, self.alpha_rear]))
-        for part in _chunks(m.size):
-            self.slope_front[part], self.slope_rear[part] = slopes_along_solution(
+        """The stability slopes of every state where both axles have a slip angle
+        (:func:`slopes_along_solution`, the states' moved curves built together, CHUNK at a
+        time); NaN where an axle has none (no slope there: the state is not controllable
+        whatever it would be)."""
+        self.slope_front[:], self.slope_rear[:] = np.nan, np.nan
+        alpha = np.stack([self.alpha_front, self.alpha_rear])
+        both = np.nonzero(np.isfinite(alpha).all(axis=0))[0]
+        for part in _chunks(both.size):
+            ids = both[part]
+            self.slope_front[ids], self.slope_rear[ids] = slopes_along_solution(
                 car,
-                m[part],
-                n[part],
-                self.pass_delta[part],
-                self.pass_beta[part],
+                m[ids],
+                n[ids],
+                self.pass_delta[ids],
+                self.pass_beta[ids],
                 radius,
-                alpha[:, part],
-                self.partial_alpha[:, part],
-                self.here[:, part],
-                self.pass_side[:, part],
+                alpha[:, ids],
+                self.partial_alpha[:, ids],
+                self.here[:, ids],
+                self.pass_side[:, ids],
             )
 
 

@@ -48,14 +48,20 @@ def _cornering_search(m, rounds: int = ROUNDS):
     hi = np.where(first_bad <= SCAN, grid[np.clip(first_bad, 0, SCAN)], top)
     t = np.linspace(0.0, 1.0, REFINE + 2)[1:-1]
     for _ in range(rounds):
-        inner = lo[:, None] + (hi - lo)[:, None] * t[None, :]
-        good = feasible(store.add((yield (m[:, None], inner))))
+        # a bracket that has closed (lo = hi: no level controllable, or every level) stays:
+        # its levels would all be its one end, solved already
+        live = np.nonzero(lo < hi)[0]
+        if live.size == 0:
+            break
+        lo_l, hi_l = lo[live], hi[live]
+        inner = lo_l[:, None] + (hi_l - lo_l)[:, None] * t[None, :]
+        good = feasible(store.add((yield (m[live, None], inner))))
         j = np.where(good.all(axis=1), REFINE, np.argmin(good, axis=1))
         moved = j > 0
         jj = np.maximum(j - 1, 0)
-        new_lo = np.where(moved, inner[rows, jj], lo)
-        new_hi = np.where(j < REFINE, inner[rows, np.minimum(j, REFINE - 1)], hi)
-        lo, hi = new_lo, new_hi
+        at = rows[: live.size]
+        lo[live] = np.where(moved, inner[at, jj], lo_l)
+        hi[live] = np.where(j < REFINE, inner[at, np.minimum(j, REFINE - 1)], hi_l)
     ends_m, ends_n = np.concatenate([m, m]), np.concatenate([lo, hi])
     missing = store.missing(ends_m, ends_n)
     if missing.size:
