@@ -146,7 +146,8 @@ def _rising_slips(force, req, iterations: int = 8, hint=None, rising_end=None):
     ok = np.zeros(size, dtype=bool)
     pending = np.arange(size)
     if hint is not None and rising_end is not None:
-        cell = np.searchsorted(ALPHA_GRID, np.nan_to_num(np.reshape(hint, -1), nan=-1.0), side="right")
+        flat = np.reshape(hint, -1)
+        cell = np.searchsorted(ALPHA_GRID, np.where(flat == flat, flat, -1.0), side="right")  # NaN: no cell
         cell = np.minimum(cell, ALPHA_GRID.size - 1)
         end = np.reshape(rising_end, -1)
         try_it = np.nonzero((cell >= 1) & (req > 1e-6) & (ALPHA_GRID[cell] <= end))[0]
@@ -157,7 +158,7 @@ def _rising_slips(force, req, iterations: int = 8, hint=None, rising_end=None):
             rows = try_it[good]
             ok[rows], j[rows] = True, c[good]
             f_lo[rows], f_hi[rows] = ends[good, 0], ends[good, 1]
-            pending = np.setdiff1d(pending, rows, assume_unique=True)
+            pending = np.nonzero(~ok)[0]  # every state but those bracketed here
     below = np.zeros(0)  # the force at the last angle of the previous piece, per pending state
     for part in GRID_CHUNKS:
         if pending.size == 0:
