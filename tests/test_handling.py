@@ -364,3 +364,31 @@ def test_fixed_point_level_solves_y_equals_psi_of_y():
         return np.where(y < 0.45, 0.3 + 0.2 * y, 0.9)
 
     assert fixed_point_level(jump, np.zeros(1)) == pytest.approx(0.375, abs=1e-15)
+
+
+def test_plot_data_is_solved_only_when_read(monkeypatch):
+    """A run that draws nothing never solves the ψ–α curves of ``--plot``: the plot data is
+    solved when first read, to the values the ψ table prints. On ``.tir`` tyres it is solved
+    at once, since their range notes report every load and slip the run evaluated."""
+    from vdyn.calculators import handling as calc
+    from vdyn.result import LazyPlotData
+
+    calls = []
+    real = calc.psi_rows
+
+    def counted(model, limit):
+        calls.append(limit)
+        return real(model, limit)
+
+    monkeypatch.setattr(calc, "psi_rows", counted)
+    spec = load_spec(str(VEHICLES / "rrl-lr314-saloon.toml"))
+    result = handling_diagram(spec)
+    assert isinstance(result.plot_data, LazyPlotData) and calls == []
+    psi = result.plot_data["psi"]
+    assert len(calls) == 1 and set(result.plot_data) >= {"psi", "levels", "critical_line", "limit"}
+    table = handling_diagram(spec, table="psi").rows
+    assert np.array_equal(psi, np.array(table, dtype=float), equal_nan=True)
+    assert result.plot_data["limit"] == result.summary_si()["max_lateral_acceleration_g"]
+    calls.clear()
+    handling_diagram(load_spec(str(VEHICLES / "rrl-lr314-saloon-tir.toml")))
+    assert len(calls) == 1  # .tir: solved with the run

@@ -15,6 +15,7 @@ import csv
 import functools
 import io
 import json
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -51,7 +52,7 @@ class BatchResult:
     nrows: int
     note_masks: list[tuple[Any, Any]] = field(default_factory=list)
     context: list[tuple[Column, Any]] = field(default_factory=list)
-    plot_data: dict[str, Any] = field(default_factory=dict)  # of a one-point result (--plot), never written
+    plot_data: Mapping[str, Any] = field(default_factory=dict)  # of a one-point result (--plot), never written
     side_by_side: bool = False  # of the one-off result (Result.side_by_side)
 
     def _mask(self, mask: Any) -> np.ndarray:

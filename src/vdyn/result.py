@@ -60,7 +60,7 @@ class Result:
     notes: list[str] = field(default_factory=list)  # reasons for nulls, assumptions
     context: list[tuple[Column, Any]] = field(default_factory=list)  # swept values, leading columns
     side_by_side: bool = False  # several specs share the first column: one table, a column group each
-    plot_data: dict[str, Any] = field(default_factory=dict)  # SI arrays for --plot, never rendered
+    plot_data: Mapping[str, Any] = field(default_factory=dict)  # SI arrays for --plot, never rendered
 
     def summary_si(self) -> dict[str, Any]:
         """Summary keyed by SI names (the metric names ``check`` uses)."""
@@ -70,6 +70,33 @@ class Result:
         """:meth:`summary_si` for a caller that reads only some metrics (``check``): a
         :class:`DeferredSummary` solves each value only when it is looked up."""
         return self.summary_si()
+
+
+class LazyPlotData(Mapping):
+    """A result's plot data solved when first read (``--plot``): ``LazyPlotData(solve)`` is
+    ``solve()``, a dict; a run that draws nothing never solves it."""
+
+    def __init__(self, solve: Callable[[], dict[str, Any]]):
+        self._solve: Callable[[], dict[str, Any]] | None = solve
+        self._data: dict[str, Any] | None = None
+
+    def _resolved(self) -> dict[str, Any]:
+        if self._data is None:
+            assert self._solve is not None
+            self._data, self._solve = self._solve(), None
+        return self._data
+
+    def __getitem__(self, key: str) -> Any:
+        return self._resolved()[key]
+
+    def __iter__(self):
+        return iter(self._resolved())
+
+    def __len__(self) -> int:
+        return len(self._resolved())
+
+    def __getstate__(self):
+        return {"_solve": None, "_data": self._resolved()}
 
 
 class Later:

@@ -11,7 +11,7 @@ from vdyn.calculators.needs import AXLE_LOADS, Need, known, require
 from vdyn.physics import handling as phys
 from vdyn.physics.aero import air_drag_factor, drive_front_share
 from vdyn.physics.psi_alpha import BOTH_AXLES_TOLERANCE, PsiAlphaCar, PsiAxle, radius_of_gyration
-from vdyn.result import Column, Result, finite_or_none
+from vdyn.result import Column, LazyPlotData, Result, finite_or_none
 from vdyn.units import from_display, in_g
 from vdyn.vehicle import Vehicle
 
@@ -150,21 +150,29 @@ def handling_diagram(
         notes.append(f"both axles saturate within {BOTH_AXLES_TOLERANCE:g} g of each other: limit_axle both")
     if not solve_rows:
         return Result("handling-diagram", vehicle.name, vehicle.source, summary, HANDLING_COLUMNS, [], notes)
-    psi = psi_rows(model, limit)
-    curve_y = np.linspace(0.0, limit, 60)[1:-1]
-    cf, cr = model.front.slip(curve_y), model.rear.slip(curve_y)
-    sf, sr = model.derivatives(curve_y)
-    plot_data = {
-        "psi": np.array(psi, dtype=float),
-        "levels": curve_y,
-        "front_slip": cf,
-        "rear_slip": cr,
-        # Fig. 3 construction: the critical point lies FP_c = y·((dα/dψ)_R − (dα/dψ)_F) right of F
-        "critical_line": np.where(sr > sf, cf + curve_y * (sr - sf), np.nan),
-        "limit": limit,
-        "behaviour": behaviour,
-    }
-    if table == "psi":
+    psi = psi_rows(model, limit) if table == "psi" else None
+
+    def plot() -> dict:
+        """What ``--plot`` draws (LR 314 Figs 2–3): the ψ–α curves and the handling curve."""
+        curves = psi if psi is not None else psi_rows(model, limit)
+        curve_y = np.linspace(0.0, limit, 60)[1:-1]
+        cf, cr = model.front.slip(curve_y), model.rear.slip(curve_y)
+        sf, sr = model.derivatives(curve_y)
+        return {
+            "psi": np.array(curves, dtype=float),
+            "levels": curve_y,
+            "front_slip": cf,
+            "rear_slip": cr,
+            # Fig. 3 construction: the critical point lies FP_c = y·((dα/dψ)_R − (dα/dψ)_F) right of F
+            "critical_line": np.where(sr > sf, cf + curve_y * (sr - sf), np.nan),
+            "limit": limit,
+            "behaviour": behaviour,
+        }
+
+    # solved when --plot reads it; at once on .tir tyres, whose range notes cover its states too
+    tir = any(hasattr(t, "range_notes") for t in (model.front.tire, model.rear.tire))
+    plot_data = plot() if tir else LazyPlotData(plot)
+    if psi is not None:  # the ψ–α table
         notes.extend(tir_notes(front=model.front.tire, rear=model.rear.tire))  # ---- tir ----
         return Result(
             "handling-diagram", vehicle.name, vehicle.source, summary, PSI_COLUMNS, psi, notes, plot_data=plot_data
