@@ -34,7 +34,6 @@ def max_cornering(car: Car, decels_g, radius: float, rounds: int = ROUNDS):
 def _cornering_search(m, rounds: int = ROUNDS):
     """:func:`max_cornering` as a search that yields the (m, n) batches it needs solved and
     is sent their states (see :func:`_solve_together`); returns (n, why, state, controllable)."""
-    rows = np.arange(m.size)
     car: Car = yield None  # the car, sent first
     top = 1.3 * max(car.front.mu, car.rear.mu, 0.1)
     grid = np.linspace(0.0, top, SCAN + 1)
@@ -59,7 +58,7 @@ def _cornering_search(m, rounds: int = ROUNDS):
         j = np.where(good.all(axis=1), REFINE, np.argmin(good, axis=1))
         moved = j > 0
         jj = np.maximum(j - 1, 0)
-        at = rows[: live.size]
+        at = np.arange(live.size)
         lo[live] = np.where(moved, inner[at, jj], lo_l)
         hi[live] = np.where(j < REFINE, inner[at, np.minimum(j, REFINE - 1)], hi_l)
     ends_m, ends_n = np.concatenate([m, m]), np.concatenate([lo, hi])
