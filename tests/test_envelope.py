@@ -368,3 +368,65 @@ def test_no_stability_slope_where_an_axle_has_no_slip_angle():
     for key in ("slope_front", "slope_rear", "stable"):
         assert state[key][[0, 2]].tolist() == alone[key].tolist()
     assert np.all(state["slope_front"][[0, 2]] > 0)
+
+
+@pytest.mark.parametrize(
+    ("wanted", "solves"),
+    [
+        (["spin_to_plough_deceleration"], ["envelope_limits"]),
+        (["max_lateral_acceleration", "max_deceleration"], ["_solve_together"]),
+        (["max_deceleration"], ["max_controllable_deceleration"]),
+    ],
+)
+def test_the_summary_metrics_a_caller_will_read_are_solved_together(monkeypatch, wanted, solves):
+    """Told what it will be asked (``check`` knows its checks), the envelope solves those
+    metrics in shared batches: any grid metric, the whole summary in one solve with the one row
+    m = 0 (:func:`envelope_limits`); the constant-speed limit and the largest deceleration, the
+    two searches in step; one metric, its own search. Every value is the one each metric gives
+    solved on its own."""
+    from vdyn.physics import envelope_limits as limits
+
+    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
+    alone = {name: f() for name, f in limits.summary_metrics(car, 45.8).items()}
+    calls: list[str] = []  # the outermost solves only
+    depth = [0]
+    for name in ("envelope_limits", "_solve_together", "max_cornering", "max_controllable_deceleration"):
+        real = getattr(limits, name)
+
+        def record(*args, _real=real, _name=name, **kwargs):
+            if depth[0] == 0:
+                calls.append(_name)
+            depth[0] += 1
+            try:
+                return _real(*args, **kwargs)
+            finally:
+                depth[0] -= 1
+
+        monkeypatch.setattr(limits, name, record)
+    metrics = limits.summary_metrics(car, 45.8, wanted)
+    assert calls == []
+    for name in wanted:
+        assert metrics[name]() == alone[name], name
+    assert calls == solves
+    if solves == ["envelope_limits"]:  # every other metric from that one solve
+        assert {name: f() for name, f in metrics.items()} == alone and calls == solves
+
+
+def test_check_tells_the_calculator_the_metrics_its_checks_read(monkeypatch):
+    """``check`` passes each calculator the metrics the spec's checks read with it (per option
+    set), so that it can solve them together."""
+    from vdyn import checks as checking
+
+    seen: dict[str, frozenset] = {}
+    real = checking.compute
+
+    def record(command, vehicle, kwargs, *, rows=True, metrics=None, **rest):
+        seen[command] = frozenset(metrics or ())
+        return real(command, vehicle, kwargs, rows=rows, metrics=metrics, **rest)
+
+    monkeypatch.setattr(checking, "compute", record)
+    spec = load_spec(SALOON)
+    outcomes = checking.evaluate(spec, list(enumerate(spec.checks)), checking.Evaluator(), spec.source)
+    envelope = {c.metric.split(".", 1)[1] for c in spec.checks if c.metric.startswith("combined-braking-envelope.")}
+    assert seen["combined-braking-envelope"] == envelope and "spin_to_plough_deceleration_g" in envelope
+    assert all(o.passed for o in outcomes)

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import os
 import sys
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -77,15 +77,25 @@ class Evaluator:
         self._cache: dict[tuple, Mapping[str, Any]] = {}
         self._vehicles: dict[int, Any] = {}
 
-    def summary(self, loaded: LoadedSpec, command: str, options: dict[str, Any]) -> Mapping[str, Any]:
-        key = (id(loaded), command, tuple(sorted((k, repr(v)) for k, v in options.items())))
+    def summary(
+        self, loaded: LoadedSpec, command: str, options: dict[str, Any], metrics: Iterable[str] | None = None
+    ) -> Mapping[str, Any]:
+        """The summary metrics of ``command`` with ``options`` on the spec, solved when looked
+        up; ``metrics``: the keys the first caller will look up (the calculator may solve those
+        together)."""
+        key = (id(loaded), command, _options_key(options))
         if key not in self._cache:
             kwargs = parse_options(command, options)
             if id(loaded) not in self._vehicles:  # one vehicle per spec, for all its checks
                 self._vehicles[id(loaded)] = vehicle_of(loaded)
             # only the metrics looked up are solved, and no rows
-            self._cache[key] = compute(command, self._vehicles[id(loaded)], kwargs, rows=False).metrics_si()
+            vehicle = self._vehicles[id(loaded)]
+            self._cache[key] = compute(command, vehicle, kwargs, rows=False, metrics=metrics).metrics_si()
         return self._cache[key]
+
+
+def _options_key(options: dict[str, Any]) -> tuple:
+    return tuple(sorted((k, repr(v)) for k, v in options.items()))
 
 
 def _metric_problem(metric: str, known: Mapping[str, Any] | None, where: str) -> Problem:
@@ -103,6 +113,10 @@ def evaluate(loaded: LoadedSpec, checks: list[tuple[int, Check]], evaluator: Eva
     """Outcomes of ``checks`` (index in their file, check) on one spec; bad metrics or options
     are input errors of ``source`` (the spec, or the baseline file)."""
     out, problems = [], []
+    read: dict[tuple, set[str]] = {}  # the metrics the checks read, per calculator and options
+    for _, c in checks:
+        command, _, key = c.metric.partition(".")
+        read.setdefault((command, _options_key(c.options)), set()).add(key)
     for i, c in checks:
         command, _, key = c.metric.partition(".")
         label = f"checks[{i}].metric"
@@ -110,7 +124,7 @@ def evaluate(loaded: LoadedSpec, checks: list[tuple[int, Check]], evaluator: Eva
             problems.append(_metric_problem(c.metric, None, label))
             continue
         try:
-            summary = evaluator.summary(loaded, command, c.options)
+            summary = evaluator.summary(loaded, command, c.options, read[(command, _options_key(c.options))])
         except InputError as exc:
             if exc.source == "vdyn":  # a bad option value of this check
                 problems += [

@@ -4,7 +4,7 @@ sweeps share. Option values are parsed here, once, from text (CLI) or TOML value
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -73,7 +73,8 @@ class Calculator:
     #: when read (:class:`vdyn.result.DeferredSummary`) instead of with the rows
     defers_summary: bool = False
     #: takes ``solve_rows=False``: the caller reads only summary metrics (``check``, ``snapshot``),
-    #: so the rows are not solved (nor, where the calculator can, the metrics not read)
+    #: so the rows are not solved (nor, where the calculator can, the metrics not read), and
+    #: ``metrics``: the keys of those it will read where it knows them, or None
     summary_alone: bool = False
 
     @property
@@ -787,19 +788,29 @@ def vehicle_of(spec_or_vehicle):
     return spec_or_vehicle if isinstance(spec_or_vehicle, Vehicle) else Vehicle.from_spec(spec_or_vehicle)
 
 
-def compute(command: str, vehicle, kwargs: dict[str, Any], *, summary: bool = True, rows: bool = True):
+def compute(
+    command: str,
+    vehicle,
+    kwargs: dict[str, Any],
+    *,
+    summary: bool = True,
+    rows: bool = True,
+    metrics: Iterable[str] | None = None,
+):
     """Run one calculator on one vehicle (or loaded spec): spec-dependent checks first, clear
     messages after. ``summary=False``: the caller may not read the result's summary (a
     calculator that ``defers_summary`` then solves it only when read; the values are the same).
     ``rows=False``: the caller reads only summary metrics, through :meth:`Result.metrics_si`
-    (a calculator that is ``summary_alone`` then solves no rows; the metrics are the same)."""
+    (a calculator that is ``summary_alone`` then solves no rows; the metrics are the same),
+    and ``metrics`` names those it will read (their SI keys), where it knows them: such a
+    calculator may solve them together (the same values)."""
     vehicle = vehicle_of(vehicle)
     precheck(command, vehicle, kwargs)
     calculator = CALCULATORS[command]
     if not summary and calculator.defers_summary:
         kwargs = {**kwargs, "summary": False}
     if not rows and calculator.summary_alone:
-        kwargs = {**kwargs, "solve_rows": False}
+        kwargs = {**kwargs, "solve_rows": False, "metrics": None if metrics is None else frozenset(metrics)}
     try:
         return calculator.function(vehicle, **kwargs)
     except InputError as exc:

@@ -140,20 +140,25 @@ def combined_braking_envelope(
     table: str,
     summary: bool = True,
     solve_rows: bool = True,
+    metrics: frozenset[str] | None = None,
 ) -> Result:
     """The envelope's rows and summary (LR 314 §4); ``summary=False``: the summary, about half
     the work, is solved only if the result's summary is read (the same values, solved alone:
     :func:`vdyn.physics.envelope_limits.envelope_summary`). ``solve_rows=False``: the caller reads
     only some summary metrics (``check``): no rows, and each metric solved when it is read,
     the constant-speed limit and the largest deceleration each on its own (a small part of
-    the work), the others by the whole summary (the same values as with the rows)."""
+    the work), the others by the whole summary (the same values as with the rows); with
+    ``metrics`` (the SI keys the caller will read) those are solved together
+    (:func:`vdyn.physics.envelope_limits.summary_metrics`)."""
     car, notes = build_car(vehicle, mu)
     if not solve_rows:
+        names = {Column(name, KINDS.get(name, "acceleration")).key("si"): name for name in SUMMARY_KEYS}
+        wanted = None if metrics is None else [names[k] for k in metrics if k in names]
         return DeferredSummary(
             "combined-braking-envelope",
             vehicle.name,
             vehicle.source,
-            summarise({name: Later(f) for name, f in summary_metrics(car, radius).items()}, radius),
+            summarise({name: Later(f) for name, f in summary_metrics(car, radius, wanted).items()}, radius),
             COLUMNS,
             [],
             notes,

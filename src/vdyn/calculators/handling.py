@@ -124,9 +124,11 @@ def handling_diagram(
     table: str,
     drive: bool,
     solve_rows: bool = True,
+    metrics: frozenset[str] | None = None,
 ) -> Result:
     """The handling diagram's rows (or ψ–α table) and summary (LR 314 §3); ``solve_rows=False``:
-    the caller reads only the summary (``check``), so neither rows nor plot data are solved."""
+    the caller reads only the summary (``check``), so neither rows nor plot data are solved
+    (``metrics``, the keys it reads, changes nothing: the summary is one solve)."""
     if radius is not None and speed is not None:
         from vdyn.errors import OptionError
 

@@ -5,7 +5,7 @@ the envelope's summary metrics, all solved here (vectorised over decelerations).
 from __future__ import annotations
 
 from collections.abc import Callable
-from functools import cache
+from functools import cache, partial
 
 import numpy as np
 
@@ -240,28 +240,52 @@ def envelope_summary(car: Car, radius: float, decels, n_max, why) -> dict[str, f
     return _summary(car, radius, m_max, np.asarray(decels, dtype=float), n_max, why, None)
 
 
-def summary_metrics(car: Car, radius: float) -> dict[str, Callable[[], float | None]]:
+def summary_metrics(car: Car, radius: float, wanted=None) -> dict[str, Callable[[], float | None]]:
     """:func:`envelope_summary` without rows as a function per metric, each solving only what
     it needs when first called (and keeping it): the constant-speed limit solves the summary
     grid's first point (m = 0) alone, the largest controllable deceleration its own search
     (:func:`max_controllable_deceleration`), and the other metrics the rest of the summary
     from those two. The same values as :func:`envelope_summary` (a deceleration's limit does
-    not depend on the others solved with it)."""
-    zero = cache(lambda: max_cornering(car, np.zeros(1), radius))  # the limit at m = 0
-    m_max = cache(lambda: max_controllable_deceleration(car, radius))
+    not depend on the others solved with it).
+
+    ``wanted``: the metrics the caller will read, where it knows them (``check``): several
+    are then solved in shared batches, as :func:`envelope_limits` solves the rows and the
+    summary — any of the grid's metrics (:data:`GRID_KEYS`): the whole summary at once
+    (:func:`envelope_limits` with the one row m = 0); the constant-speed limit and the
+    largest deceleration: the two searches together. The same values either way."""
+    wanted = set(wanted or ())
+    if wanted & set(GRID_KEYS):
+        whole = cache(lambda: envelope_limits(car, np.zeros(1), radius)[4])
+        return {name: partial(_value, whole, name) for name in SUMMARY_KEYS}
+    if {"max_lateral_acceleration", "max_deceleration"} <= wanted:
+        pair = cache(lambda: _zero_and_max_deceleration(car, radius))
+        zero = cache(lambda: pair()[0])
+        m_max = cache(lambda: pair()[1])
+    else:
+        zero = cache(lambda: max_cornering(car, np.zeros(1), radius)[:2])  # the limit at m = 0
+        m_max = cache(lambda: max_controllable_deceleration(car, radius))
 
     @cache
     def rest() -> dict[str, float | None]:
-        n, why = zero()[:2]
+        n, why = zero()
         return _summary(car, radius, m_max(), np.zeros(1), n, why, None)
 
-    def metric(name: str) -> Callable[[], float | None]:
-        return lambda: rest()[name]
-
-    out = {name: metric(name) for name in SUMMARY_KEYS}
+    out: dict[str, Callable[[], float | None]] = {name: partial(_value, rest, name) for name in SUMMARY_KEYS}
     out["max_lateral_acceleration"] = lambda: _acceleration(float(zero()[0][0]))
     out["max_deceleration"] = lambda: m_max() * G0
     return out
+
+
+def _value(solve: Callable[[], dict[str, float | None]], name: str) -> float | None:
+    return solve()[name]
+
+
+def _zero_and_max_deceleration(car: Car, radius: float):
+    """((n, why) at m = 0, the largest controllable deceleration in g): :func:`max_cornering`
+    at m = 0 and :func:`max_controllable_deceleration`, the two searches run in step."""
+    top = 1.5 * max(car.front.mu, car.rear.mu)
+    limit, deceleration = _solve_together(car, radius, [_cornering_search(np.zeros(1)), _failure_search(0.0, top, [])])
+    return limit[:2], (top if deceleration is None else deceleration)
 
 
 #: The keys of :func:`envelope_summary`, in order.
@@ -272,6 +296,10 @@ SUMMARY_KEYS = (
     "max_deceleration_share_at_10pct_lateral_loss",
     "spin_to_plough_deceleration",
 )
+
+
+#: The metrics read off the summary's deceleration grid.
+GRID_KEYS = SUMMARY_KEYS[2:]
 
 
 def max_controllable_deceleration(car: Car, radius: float) -> float:
