@@ -152,7 +152,7 @@ def combined_braking_envelope(
     (:func:`vdyn.physics.envelope_limits.summary_metrics`)."""
     car, notes = build_car(vehicle, mu)
     if not solve_rows:
-        names = {Column(name, KINDS.get(name, "acceleration")).key("si"): name for name in SUMMARY_KEYS}
+        names = {_column(name).key("si"): name for name in SUMMARY_KEYS}
         wanted = None if metrics is None else [names[k] for k in metrics if k in names]
         return DeferredSummary(
             "combined-braking-envelope",
@@ -225,11 +225,14 @@ def _entry(solve, name: str):
     return solve()[name]
 
 
+def _column(name: str) -> Column:
+    """The result column of the summary metric ``name``."""
+    return Column(name, KINDS.get(name, "acceleration"))
+
+
 def summarise(values, radius: float):
     """The summary as result columns: ``values`` by metric name (SI values, or :class:`Later`)."""
-    return [(Column(name, KINDS.get(name, "acceleration")), values[name]) for name in SUMMARY_KEYS] + [
-        (Column("radius", "length"), radius)
-    ]
+    return [(_column(name), values[name]) for name in SUMMARY_KEYS] + [(Column("radius", "length"), radius)]
 
 
 def steer_rows(car: phys.Car, m, n_max, radius):

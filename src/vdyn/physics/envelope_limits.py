@@ -4,7 +4,7 @@ the envelope's summary metrics, all solved here (vectorised over decelerations).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from functools import cache, partial
 
 import numpy as np
@@ -240,7 +240,9 @@ def envelope_summary(car: Car, radius: float, decels, n_max, why) -> dict[str, f
     return _summary(car, radius, m_max, np.asarray(decels, dtype=float), n_max, why, None)
 
 
-def summary_metrics(car: Car, radius: float, wanted=None) -> dict[str, Callable[[], float | None]]:
+def summary_metrics(
+    car: Car, radius: float, wanted: Iterable[str] | None = None
+) -> dict[str, Callable[[], float | None]]:
     """:func:`envelope_summary` without rows as a function per metric, each solving only what
     it needs when first called (and keeping it): the constant-speed limit solves the summary
     grid's first point (m = 0) alone, the largest controllable deceleration its own search
