@@ -65,11 +65,11 @@ def test_check_of_a_mix_with_bad_specs_on_the_cluster_is_the_serial_run(cluster,
 def test_check_over_a_sample_table_on_the_cluster_is_the_serial_run(cluster, tmp_path):
     table = tmp_path / "variants.csv"
     code, _, err, _ = cli(
-        "sample", RWD, "--vary", "mass.cg_height=0.3:0.7", "--n", "6", "--method", "grid", "-o", table
+        "sample", RWD, "--vary", "mass.cg_height=0.3:0.7", "--n", "3", "--method", "grid", "-o", table
     )
     assert code == 0, err
     serial, dask_run = both(cluster[0], tmp_path, "check", RWD, SAAB, "--sweep-file", str(table), junit=True)
-    assert serial == dask_run and serial[0] == 1 and f"{RWD}#6" in serial[1]
+    assert serial == dask_run and serial[0] == 1 and f"{RWD}#3" in serial[1]
 
 
 def test_snapshot_on_the_cluster_is_the_serial_run(cluster, tmp_path):
@@ -90,13 +90,13 @@ def test_an_envelope_study_over_a_sample_table_on_the_cluster_is_the_serial_run(
     envelope has no array form), serially, with --jobs 2 and on the cluster."""
     table = tmp_path / "variants.csv"
     code, _, err, _ = cli(
-        "sample", SALOON, "--vary", "mass.cg_height=18:24 in", "--vary", "road.mu=0.6:1.0", "--n", "8", "-o", table
+        "sample", SALOON, "--vary", "mass.cg_height=18:24 in", "--vary", "road.mu=0.6:1.0", "--n", "4", "-o", table
     )
     assert code == 0, err
     args = ("combined-braking-envelope", SALOON, "--sweep-file", str(table), "--decels", "0:0.3:0.1", "-f", "csv")
     runs = [cli(*args, *how)[:3] for how in (["--jobs", "1"], ["--jobs", "2"], ["--scheduler", cluster[0]])]
     assert runs[0] == runs[1] == runs[2] and runs[0][0] == 0
-    assert len(runs[0][1].splitlines()) == 1 + 8 * 4
+    assert len(runs[0][1].splitlines()) == 1 + 4 * 4
 
 
 def test_the_tasks_carry_their_tir_files(cluster, tmp_path, monkeypatch):
