@@ -29,12 +29,16 @@ SALOON = str(ROOT / "vehicles" / "rrl-lr314-saloon.toml")
 class Meter:
     """Wall time, and the CPU time of this process and of every process under it while the
     block runs (polled every 20 ms with psutil: the workers of ``--jobs`` are the fork
-    server's children, which no ``getrusage`` of this process counts)."""
+    server's children, which no ``getrusage`` of this process counts). Each process counts
+    its own time only (every descendant is polled itself; adding its parent's
+    ``children_*`` as well counted a reaped worker twice), and this process without the
+    polling thread (the measurement's own cost)."""
 
     def __enter__(self) -> Meter:
         import psutil
 
         self._me = psutil.Process()
+        self._poller = -1  # the polling thread's native id, once it runs
         self._seen: dict[int, tuple[float, float]] = {}  # pid -> (first, last) CPU s
         self._poll()
         self._first = {pid: first for pid, (first, _) in self._seen.items()}
@@ -49,14 +53,18 @@ class Meter:
 
         for p in [self._me, *self._me.children(recursive=True)]:
             try:
-                t = p.cpu_times()
+                if p.pid == self._me.pid:
+                    used = sum(t.user_time + t.system_time for t in p.threads() if t.id != self._poller)
+                else:
+                    t = p.cpu_times()
+                    used = t.user + t.system
             except psutil.Error:
                 continue
-            used = t.user + t.system + (t.children_user + t.children_system if p.pid != self._me.pid else 0.0)
             first = self._seen.get(p.pid, (used, used))[0]
             self._seen[p.pid] = (first, used)
 
     def _run(self) -> None:
+        self._poller = threading.get_native_id()
         while not self._stop.wait(0.02):
             self._poll()
 
