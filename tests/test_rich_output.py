@@ -162,6 +162,38 @@ def test_a_check_on_a_pipe_imports_no_rich_for_progress():
     assert "RICH False" in proc.stderr.splitlines(), proc.stderr
 
 
+def test_the_envelope_advances_its_bar_at_each_summary_search():
+    """envelope_summary calls ``progress`` once as each of its SUMMARY_PHASES searches ends."""
+    import vdyn
+    from vdyn.calculators.envelope import build_car
+    from vdyn.physics.envelope_limits import SUMMARY_PHASES, envelope_summary
+
+    car, _ = build_car(vdyn.Vehicle.from_toml(VEHICLES / "rrl-lr314-saloon.toml"), None)
+    calls: list[None] = []
+    envelope_summary(car, 45.8, progress=lambda: calls.append(None))
+    assert SUMMARY_PHASES == 4 and len(calls) == SUMMARY_PHASES
+
+
+def test_one_envelope_run_shows_a_bar_of_its_phases_on_a_terminal_only(monkeypatch):
+    """The CLI's single envelope run (vectorised: nothing to count but its phases) draws a bar
+    of 1 + 4 phases on a terminal's stderr once it has run DELAY s; a pipe, a library call
+    and a check get none."""
+    import vdyn
+    from vdyn import progress
+
+    monkeypatch.setattr(progress, "DELAY", 0.0)
+    saloon = str(VEHICLES / "rrl-lr314-saloon.toml")
+    code, out, err = on_terminal("combined-braking-envelope", saloon, "--decels", "0:0.2:0.1", "--no-color")
+    assert code == 0 and "max lateral acceleration" in out
+    assert "envelope" in err and "/5" in err, err
+    code, out, err, _ = cli("combined-braking-envelope", saloon, "--decels", "0:0.2:0.1")
+    assert code == 0 and "/5" not in err and "━" not in err
+    stream = Terminal()
+    with contextlib.redirect_stderr(stream):
+        vdyn.combined_braking_envelope(vdyn.Vehicle.from_toml(saloon), decels=[0.0, 1.0])
+    assert stream.getvalue() == ""
+
+
 # ---- figures (item 7) --------------------------------------------------------------------------
 
 

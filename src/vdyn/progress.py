@@ -1,4 +1,5 @@
-"""A progress bar on stderr for long runs (``check``, ``snapshot``, sweeps run point by point).
+"""A progress bar on stderr for long runs (``check``, ``snapshot``, sweeps run point by point,
+and the phases of one long run: the envelope's rows, then its summary's searches).
 
 Shown only when stderr is a terminal, and only once the run has taken a second: a short run
 and any pipe or file get nothing (rich is imported only when the bar appears). The bar is
@@ -10,6 +11,8 @@ from __future__ import annotations
 import sys
 import threading
 from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
+from contextvars import ContextVar
 from typing import Any, TextIO
 
 #: Seconds a run must have taken before its bar appears
@@ -85,3 +88,25 @@ def counted(items: Iterable[Any], progress: Progress) -> Iterator[Any]:
     for item in items:
         yield item
         progress.advance()
+
+
+#: Whether a run's own phases may show a bar: only inside :func:`phases_shown` (the CLI's
+#: one-off run), never in a library call, a check, a snapshot or a sweep's point (whose own
+#: bar counts the runs)
+_PHASES: ContextVar[bool] = ContextVar("vdyn_progress_phases", default=False)
+
+
+@contextmanager
+def phases_shown() -> Iterator[None]:
+    """Within it, :func:`phases` bars are shown (on a terminal, after :data:`DELAY` s)."""
+    token = _PHASES.set(True)
+    try:
+        yield
+    finally:
+        _PHASES.reset(token)
+
+
+def phases(total: int, label: str, stream: TextIO | None = None) -> Progress:
+    """A bar of one run's ``total`` phases (advanced as each ends), shown only within
+    :func:`phases_shown`; elsewhere it counts and draws nothing."""
+    return Progress(total if _PHASES.get() else 0, label, stream, delay=DELAY)

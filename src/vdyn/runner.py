@@ -14,6 +14,7 @@ from typing import Any
 from vdyn.calculators import CALCULATORS
 from vdyn.errors import InputError, OptionError, Problem, given
 from vdyn.options import parse_quantity, parse_range
+from vdyn.progress import phases_shown
 from vdyn.result import WANT_ALL
 
 #: what a table or JSON run reads (no figure)
@@ -320,7 +321,9 @@ def run(
                 if p.batch is not None:
                     yield p.batch
                 elif not axes:  # one run: the vehicle validated before, or validated now
-                    yield compute(command, p.vehicle, kwargs, want=want)
+                    with phases_shown():  # (a long run's own bar: the envelope's phases)
+                        one = compute(command, p.vehicle, kwargs, want=want)
+                    yield one
                 else:  # this spec's points, in order; those after a bad one are never read
                     for outcome in [next(outcomes) for _ in range(points)]:
                         yield outcome.result()

@@ -25,6 +25,7 @@ from vdyn.calculators.shared import ACCELERATION, MU, RADIUS
 from vdyn.physics import envelope as phys
 from vdyn.physics.aero import air_drag_factor, drive_front_share
 from vdyn.physics.envelope_limits import (
+    SUMMARY_PHASES,
     EnvelopeSummary,
     Failure,
     envelope_summary,
@@ -32,6 +33,7 @@ from vdyn.physics.envelope_limits import (
     state_at,
 )
 from vdyn.plots import panels
+from vdyn.progress import phases
 from vdyn.result import WANT_ALL, Column, Result
 from vdyn.units import in_g
 from vdyn.vehicle import Vehicle
@@ -177,19 +179,31 @@ def combined_braking_envelope(
     summary's values are then None, the table empty."""
     want = frozenset(want)
     car, notes = build_car(vehicle, mu)
-    path = phys.Path(radius=radius)
+    summary_phases = SUMMARY_PHASES if "summary" in want else 0
     if not want & {"rows", "figure"}:
-        summary = envelope_summary(car, radius) if "summary" in want else None
+        with phases(summary_phases, "envelope") as bar:
+            summary = envelope_summary(car, radius, progress=bar.advance) if "summary" in want else None
         entries = summarise(summary, radius)
         notes.extend(tir_notes(front=car.front, rear=car.rear))
         return Result("combined-braking-envelope", vehicle.name, vehicle.source, entries, COLUMNS, [], notes)
+    # a bar on a terminal of the CLI's run after a second: the rows, the summary's searches
+    with phases(1 + summary_phases + (table == "steer"), "envelope") as bar:
+        return _with_rows(vehicle, car, notes, radius, decels, table, want, bar)
+
+
+def _with_rows(vehicle: Vehicle, car, notes: list[str], radius: float, decels, table: str, want, bar) -> Result:
+    """:func:`combined_braking_envelope` with its rows, ``bar`` advanced as each phase ends."""
+    path = phys.Path(radius=radius)
     user_decels = decels is not None
     m = in_g(np.asarray(decels, dtype=float)) if user_decels else np.asarray(DEFAULT_DECELS_G)
     limits = max_cornering(car, m, path)
+    bar.advance()
     phys.record(car, limits.state.take(np.nonzero(limits.started)[0]))
     # (a .tir tyre's notes of the ranges its evaluations clamped cover what is written: the
     # rows, and the summary where it is solved with them)
-    solved = summarise(envelope_summary(car, radius, rows=(m, limits)) if "summary" in want else None, radius)
+    solved = summarise(
+        envelope_summary(car, radius, rows=(m, limits), progress=bar.advance) if "summary" in want else None, radius
+    )
     ok = limits.started
     if not user_decels and not ok.all():
         stop = int(np.argmin(ok))
@@ -199,6 +213,7 @@ def combined_braking_envelope(
         notes.append("no cornering level is controllable at some decelerations: those rows are empty")
     if table == "steer":
         rows = steer_rows(car, path, m, limits)
+        bar.advance()
         notes.extend(tir_notes(front=car.front, rear=car.rear))
         return Result("combined-braking-envelope", vehicle.name, vehicle.source, solved, STEER_COLUMNS, rows, notes)
     notes.extend(tir_notes(front=car.front, rear=car.rear))

@@ -614,14 +614,22 @@ class EnvelopeSummary:
     spin_to_plough_deceleration: float | None  #: where the limit changes from spin to plough (g)
 
 
-def envelope_summary(car: Car, radius: float, rows=None) -> EnvelopeSummary:
+#: The searches of :func:`envelope_summary`, each ending in a ``progress()`` call: the largest
+#: deceleration, the limits on the summary grid, the 10 % loss, the spin-to-plough switch
+SUMMARY_PHASES = 4
+
+
+def envelope_summary(car: Car, radius: float, rows=None, progress=None) -> EnvelopeSummary:
     """The envelope's summary metrics (in g, or a share), each solved as the root of its event
     (module docstring), never read off the rows: the constant-speed limit n0, the largest
     deceleration with control, the first deceleration at which the limit falls 10 % below n0
     and its share of the largest, and where the limit changes from spin to plough. ``rows``:
-    the :func:`max_cornering` of the first grid points (reused where they are the grid's)."""
+    the :func:`max_cornering` of the first grid points (reused where they are the grid's).
+    ``progress``: called with no argument as each of the :data:`SUMMARY_PHASES` searches ends."""
+    step = progress or (lambda: None)
     path = Path(radius=radius)
     m_max, _ = max_deceleration(car, path)
+    step()
     grid = summary_grid(m_max)
     have, known = 0, None
     if rows is not None:  # the rows that are the grid's first points
@@ -635,6 +643,7 @@ def envelope_summary(car: Car, radius: float, rows=None) -> EnvelopeSummary:
         limits = more if known is None else _join_failures(known, have, more)
     else:
         limits = known
+    step()
     n_grid = np.where(limits.started[: grid.size], limits.limit[: grid.size], np.nan)
     why = np.asarray(limits.why[: grid.size])
     n0 = float(n_grid[0]) if grid.size and np.isfinite(n_grid[0]) else float("nan")
@@ -644,9 +653,11 @@ def envelope_summary(car: Car, radius: float, rows=None) -> EnvelopeSummary:
         i = int(np.argmax(values < 0.9 * n0))
         if i > 0:
             m10 = _ten_percent(car, path, limits, grid, i, m_max, 0.9 * n0)
+    step()
     plough = np.nonzero(why == "plough")[0]
     if plough.size and plough[0] > 0 and np.all(why[: plough[0]] == "spin"):
         switch = _switch(car, path, limits, grid, int(plough[0]))
+    step()
     return EnvelopeSummary(
         constant_speed_limit=n0 if np.isfinite(n0) else None,
         max_deceleration=m_max,
