@@ -7,13 +7,14 @@ from __future__ import annotations
 
 import csv
 import io
+import math
 import os
 import re
 
 import numpy as np
 import pytest
 
-from conftest import VEHICLES, cli
+from conftest import G0, LBF, VEHICLES, cli
 
 SAAB = str(VEHICLES / "saab-9-3.toml")
 
@@ -76,6 +77,48 @@ def test_one_decimal_count_per_column():
     assert table_numbers(np.array([5341.3389, 10893.712])) == ["5,341", "10,894"]
     assert table_numbers(np.array([0.1, 0.25, 2.0])) == ["0.10", "0.25", "2.00"]
     assert table_numbers(np.array([-0.00001234, 0.512345, np.nan])) == ["0.0000", "0.5123", "—"]  # never -0
+
+
+def test_a_column_prints_no_finer_than_its_quantity_resolves():
+    """(Values with more digits than a user writes: those are echoed as given.) Four
+    significant digits of 12.35 N would print 0.01 N, finer than a force is resolved
+    (1 N; 0.1 lbf in US units); an angle of 0.0001234 deg prints to 0.001 deg, a length of
+    0.01234 m to 1 mm, an acceleration to 0.0001 g."""
+    from vdyn.render import format_numbers
+
+    assert format_numbers([12.345678, 15.78912], "force", "si", "table") == ["12", "16"]
+    assert format_numbers([12.345678 * LBF, 15.78912 * LBF], "force", "us", "table") == ["12.3", "15.8"]
+    assert format_numbers([math.radians(0.0001234), math.radians(0.0421)], "angle", "si", "table") == [
+        "0.000",
+        "0.042",
+    ]
+    assert format_numbers([0.0123456, 0.0234567], "length", "si", "table") == ["0.012", "0.023"]
+    assert format_numbers([0.0123456 * G0, 0.0345678 * G0], "acceleration", "si", "table") == ["0.0123", "0.0346"]
+
+
+def test_a_column_prints_the_decimals_its_values_need_to_differ_within_its_resolution():
+    """123.41 and 123.44 km/h are 123.4 both at four significant digits: the column takes the
+    speed's resolution, 0.01 km/h, so that they differ; 1234.2 and 1234.4 N stay 1,234 (a
+    force resolves 1 N)."""
+    from vdyn.render import format_numbers
+
+    kph = 1 / 3.6
+    assert format_numbers([123.41234 * kph, 123.44321 * kph, 80.5 * kph], "speed", "si", "table") == [
+        "123.41",
+        "123.44",
+        "80.50",
+    ]
+    assert format_numbers([1234.23456, 1234.43456], "force", "si", "table") == ["1,234", "1,234"]
+
+
+def test_every_numeric_kind_has_a_resolution_in_both_unit_systems():
+    from vdyn.resolution import RESOLUTION, resolution_decimals
+    from vdyn.result import NUMERIC_KINDS
+
+    assert NUMERIC_KINDS <= set(RESOLUTION)
+    for kind, steps in RESOLUTION.items():
+        for units, step in zip(("si", "us"), steps, strict=True):
+            assert 10.0 ** -resolution_decimals(kind, units) == pytest.approx(step), kind
 
 
 @pytest.mark.parametrize("case", DEFAULTS, ids=[c[0] for c in DEFAULTS])

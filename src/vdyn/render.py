@@ -17,6 +17,7 @@ from typing import Any, Literal, TextIO
 import numpy as np
 
 from vdyn.errors import one_line
+from vdyn.resolution import resolution_decimals
 from vdyn.result import NUMERIC_KINDS, Column, ColumnRows, Exact, Result, SweepResult
 from vdyn.units import QUANTITIES
 
@@ -88,7 +89,7 @@ def format_numbers(values: Any, kind: str, units: str = "si", style: str = "csv"
     if kind == "count":
         text = [str(int(v)) for v in np.where(finite, shown, 0.0).tolist()]
     elif style == "table":
-        text = table_numbers(shown)
+        text = table_numbers(shown, resolution_decimals(kind, units))
     elif exact:
         text = ("%r\0" * shown.size % tuple(np.where(finite, shown, 0.0).tolist())).split("\0")[:-1]
     else:
@@ -184,24 +185,35 @@ def given_decimals(values: np.ndarray) -> int | None:
     return None
 
 
-def column_decimals(values: np.ndarray) -> int:
+def column_decimals(values: np.ndarray, resolution: int | None = None) -> int:
     """One decimal count for a table column of finite display values, so that its decimal
     points align: the values' own when they are all short decimals (the user's, as given),
-    else enough for four significant digits of the largest (none from 1000 up), at most 6."""
+    else enough for four significant digits of the largest (none from 1000 up), at most 6;
+    with the ``resolution`` of the column's quantity (its decimals,
+    :func:`vdyn.resolution.resolution_decimals`) never more than it, and more (up to it) where
+    two different values would otherwise print alike."""
     d = given_decimals(values)
     if d is not None:
         return d
     largest = float(np.max(np.abs(values)))
-    return min(6, max(0, 3 - math.floor(math.log10(largest)))) if largest > 0 else 0
+    d = min(6, max(0, 3 - math.floor(math.log10(largest)))) if largest > 0 else 0
+    if resolution is None:
+        return d
+    d = min(d, resolution)
+    distinct = np.unique(values)
+    while d < resolution and np.unique(np.round(distinct, d)).size < distinct.size:
+        d += 1
+    return d
 
 
-def table_numbers(shown: np.ndarray) -> list[str]:
+def table_numbers(shown: np.ndarray, resolution: int | None = None) -> list[str]:
     """A table column's numbers (display units) with one decimal count
-    (:func:`column_decimals`), thousands separated, "—" where not finite, never ``-0``."""
+    (:func:`column_decimals`, within the quantity's ``resolution`` decimals), thousands
+    separated, "—" where not finite, never ``-0``."""
     finite = np.isfinite(shown)
     if not finite.any():
         return ["—"] * shown.size
-    d = column_decimals(shown[finite])
+    d = column_decimals(shown[finite], resolution)
     zero = f"{0.0:,.{d}f}"
     text = []
     for v, ok in zip(shown.tolist(), finite.tolist(), strict=True):
