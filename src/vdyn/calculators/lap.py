@@ -215,15 +215,21 @@ def figure(plt, results, units, ax=None):
         line = ax.plot(np.asarray(d["s"]), speed, lw=1.0, label=f"{r.vehicle}: {d['lap_time']:.3f} s")[0]
         limit = in_display(np.asarray(d["limit"]), "speed", units)
         ax.plot(
-            np.asarray(d["s"]), np.where(np.isfinite(limit), limit, np.nan), ls="--", lw=0.6, color=line.get_color()
+            np.asarray(d["s"]),
+            np.where(np.isfinite(limit), limit, np.nan),
+            ls="--",
+            lw=0.6,
+            color=line.get_color(),
+            label=f"{r.vehicle}: cornering limit",
         )
         for b in np.asarray(d["sectors"]):
             ax.axvline(b, color="k", lw=0.6, ls=":")
     ax.set_xlabel("distance [m]")
     ax.set_ylabel(f"speed [{display_unit('speed', units)}]")
+    ax.set_title("Quasi-steady lap: speed trace (dotted: sector boundaries)")
     ax.set_ylim(bottom=0)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
     return fig
 
 

@@ -17,10 +17,10 @@ from vdyn.options import MAX_SPEED, Bounds
 from vdyn.physics import road_load as phys
 from vdyn.physics.aero import air_drag_factor
 from vdyn.physics.loads import mass_of_weight
-from vdyn.plots import axis_label, column, panels
+from vdyn.plots import axis_label, panels
 from vdyn.result import Column, Result
 from vdyn.spec.rules import ROLLING_RESISTANCE_MAX
-from vdyn.units import display_size
+from vdyn.units import display_size, in_display
 from vdyn.vehicle import Vehicle
 
 
@@ -400,31 +400,39 @@ def road_load_batch(
         (Column("coast_down_deceleration", "acceleration"), decel),
     ]
     result = SweepResult("road-load", vehicle.name, vehicle.source, points, summary, COLUMNS, rows, n, notes)
-    if points == 1:
-        first = {"speed": v, "drag": rows[2], "rolling": rows[5], "grade": rows[6], "total": rows[7], "power": rows[8]}
-        result.plot_data = {k: np.asarray(x).reshape(-1, n)[0] for k, x in first.items()}
+    if points == 1 and n:  # the figure's curves: the same loads at PLOT_POINTS speeds over the rows' range
+        dense = np.linspace(float(np.min(v)), float(np.max(v)), PLOT_POINTS)
+        d_aero, d_rolling, d_grade, d_total, d_power = loads(dense)
+        curves = {"drag": d_aero["drag"], "rolling": d_rolling, "grade": d_grade, "total": d_total, "power": d_power}
+        result.plot_data = {"speed": dense}
+        for k, x in curves.items():
+            result.plot_data[k] = np.broadcast_to(np.asarray(x, dtype=float), (1, PLOT_POINTS))[0]
     return result
+
+
+#: Speeds of the figure's curves (the rows' speeds would draw a parabola as a polyline)
+PLOT_POINTS = 301
 
 
 def figure(plt, results, units, ax=None):
     """The figure (``--plot``, :meth:`vdyn.result.Result.plot`): Road-load components and road-
-    load power vs speed (Gillespie ch. 4 "Total Road Loads")."""
+    load power vs speed (Gillespie ch. 4 "Total Road Loads"), each drawn at
+    :data:`PLOT_POINTS` speeds over the rows' range."""
     fig, (top, bottom) = panels(plt, ax, (2, 1), figsize=(7, 7), sharex=True)
     drawn: dict[str, str] = {}
     for r in results:
-        v = column(r, "speed", units)
-        line = top.plot(v, column(r, "road_load", units), label=f"{r.vehicle}: total")[0]
+        d = r.plot_data
+        if not d:
+            continue
+        v = in_display(d["speed"], "speed", units)
+        line = top.plot(v, in_display(d["total"], "force", units), label=f"{r.vehicle}: total")[0]
         color = line.get_color()
-        for name, style, text in (
-            ("drag_force", "--", "drag"),
-            ("rolling_resistance", ":", "rolling"),
-            ("grade_force", "-.", "grade"),
-        ):
-            values = column(r, name, units)
-            if any(x for x in values):
+        for name, style, text in (("drag", "--", "drag"), ("rolling", ":", "rolling"), ("grade", "-.", "grade")):
+            values = in_display(d[name], "force", units)
+            if np.any(values != 0):
                 top.plot(v, values, color=color, linestyle=style, linewidth=1, label=f"{r.vehicle}: {text}")
                 drawn[text] = {"--": "dashed", ":": "dotted", "-.": "dash-dot"}[style]
-        bottom.plot(v, column(r, "road_load_power", units), color=color, label=r.vehicle)
+        bottom.plot(v, in_display(d["power"], "power", units), color=color, label=r.vehicle)
     top.set_ylabel(axis_label(results[0], "road_load", units))
     names = {"drag": "drag", "rolling": "rolling resistance", "grade": "grade"}
     parts = ", ".join(f"{how}: {names[what]}" for what, how in drawn.items())

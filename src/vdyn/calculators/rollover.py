@@ -24,7 +24,7 @@ from vdyn.physics import rollover as phys
 from vdyn.physics.loads import mass_of_weight
 from vdyn.plots import axis_label, column, mark_speed, panels, summary_value
 from vdyn.result import Column, Result
-from vdyn.units import display_size
+from vdyn.units import display_size, display_unit
 from vdyn.vehicle import Vehicle
 
 KPH, MPH = display_size("speed"), display_size("speed", "us")  # m/s
@@ -250,7 +250,10 @@ def figure(plt, results, units, ax=None):
         f"cross slope {summary_value(r0, 'cross_slope', units):.3g} deg"
     )
     ax.set_xlabel(axis_label(r0, "speed", units))
-    ax.set_ylabel(axis_label(r0, "outer_side_load", units))
+    ax.set_ylabel(f"side load [{display_unit('force', units)}]")  # both sides' lines
+    ax.set_xlim(
+        min(min(column(r, "speed", units)) for r in results), max(max(column(r, "speed", units)) for r in results)
+    )
     ax.set_ylim(bottom=0)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)

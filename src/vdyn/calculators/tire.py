@@ -365,7 +365,8 @@ def figure(plt, results, units, ax=None):
     slip angle over the slip-ratio sweep)."""
     force, angle = quantity("force").display(units), quantity("angle").display(units)
     fu, af, ff = force.label, 1 / angle.size, 1 / force.size
-    fig, (lat, lon, comb) = panels(plt, ax, (1, 3), figsize=(14, 4.6))
+    own = ax is None
+    fig, (lat, lon, comb) = panels(plt, ax, (1, 3), figsize=(14, 5.4))
     entries = [e for r in results for e in r.plot_data.get("tires", [])]
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, entry in enumerate(entries):
@@ -401,8 +402,15 @@ def figure(plt, results, units, ax=None):
     comb.set_title("combined slip: lines of constant slip angle")
     for ax in (lat, lon, comb):
         ax.grid(True, alpha=0.3)
-    lat.legend(fontsize=7)
-    comb.legend(fontsize=7, loc="lower left")
+    # one legend (the panels share their lines' colours and styles), under the panels: clear of
+    # every curve (in a caller's axes, under the middle one)
+    handles, labels = lat.get_legend_handles_labels()
+    columns = min(3, max(1, len(labels)))
+    if own:
+        fig.set_layout_engine("constrained")
+        fig.legend(handles, labels, fontsize=7, loc="outside lower center", ncol=columns)
+    else:
+        lon.legend(handles, labels, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.16), ncol=columns)
     comb.margins(x=0.15)  # room for the slip-angle names at the lines' ends
     title = results[0].vehicle if len(entries) == 1 else "tyre comparison"
     fig.suptitle(f"{title}: {results[0].plot_data.get('axle', 'front')} tyre")

@@ -136,7 +136,7 @@ def figure(plt, results, units, ax=None):
     ax.plot([], [], color="tab:blue", label="constant steer δ")
     ax.plot([], [], color="tab:red", ls="--", label="constant body slip β")
     ax.set_xlabel("lateral acceleration [g]")
-    ax.set_ylabel("yaw moment coefficient N/(W L)")
+    ax.set_ylabel("yaw moment coefficient $N/(W\\,L)$")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper left")
     return fig

@@ -96,3 +96,18 @@ def write_plot(results: list[Result], path: str, units: str, figure: Callable[..
         sys.stderr.write(one_line(f"note: wrote {path}") + "\n")
     except (OSError, ValueError):
         pass  # stderr gone: the figure is written all the same
+
+
+#: The figures' axis labels of quantities without a unit (a ratio, a coefficient): every
+#: other axis label names its unit in brackets (tests/test_figures.py)
+DIMENSIONLESS = frozenset(
+    {
+        "yaw rate / steady-state yaw rate",
+        "$\\psi$ = side force / static axle load ($a_y/g$ in a steady turn)",
+        "lateral acceleration $a_y/g$",
+        "slip ratio $\\kappa$",
+        "Bounce: relative motion",
+        "Pitch: relative motion",
+        "yaw moment coefficient $N/(W\\,L)$",
+    }
+)

@@ -1,0 +1,177 @@
+"""Every calculator's figure as a report author reads it (issue 29 item 7): text in words or
+mathtext (no raw key names), a unit in brackets on every axis that has one, legends clear of
+the data, curves drawn densely where the physics is a curve, and the lines a title names."""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+import pytest
+
+from conftest import VEHICLES
+
+pytest.importorskip("matplotlib")
+
+import vdyn  # noqa: E402
+
+
+def car(name: str) -> vdyn.Vehicle:
+    return vdyn.Vehicle.from_toml(VEHICLES / name)
+
+
+def sedan() -> vdyn.Vehicle:
+    """The sedan template (``vdyn new``): its steering data is what steering-torque needs."""
+    import tomllib
+
+    from vdyn.templates import template_text
+
+    return vdyn.Vehicle.from_dict(tomllib.loads(template_text("sedan")), source="sedan.toml")
+
+
+#: command -> a run of it (one spec; small grids where the default is slow)
+RUNS = {
+    "understeer": lambda: vdyn.understeer(car("saab-9-3.toml"), radius="220 m", speeds="0:150:10 km/h"),
+    "handling-diagram": lambda: vdyn.handling_diagram(car("saab-9-3.toml"), radius="100 m"),
+    "combined-braking-envelope": lambda: vdyn.combined_braking_envelope(
+        car("rrl-lr314-saloon.toml"), decels="0:0.3:0.05 g"
+    ),
+    "transient": lambda: vdyn.transient(car("tme102-problem3.toml"), speeds="20:200:20 km/h"),
+    "tire": lambda: vdyn.tire(car("rrl-lr314-brush.toml"), compare=str(VEHICLES / "rrl-lr314-saloon.toml")),
+    "acceleration": lambda: vdyn.acceleration(car("bma4723-drivetrain-problem.toml")),
+    "ride": lambda: vdyn.ride(car("vdyn-ride-example.toml")),
+    "anti-squat": lambda: vdyn.anti_squat(car("vdyn-ride-example.toml")),
+    "steering-torque": lambda: vdyn.steering_torque(sedan(), steer="-30:30:10 deg", ay="0.3 g"),
+    "rollover": lambda: vdyn.rollover(
+        car("gillespie-rwd-sedan.toml"), speed="60 mph", radius="300 ft", cross_slope="3 deg", speeds="0:160:10 km/h"
+    ),
+    "road-load": lambda: vdyn.road_load(car("gillespie-heavy-truck.toml"), speeds="0:200:50 km/h"),
+    "yaw-moment-diagram": lambda: vdyn.yaw_moment_diagram(
+        car("rrl-lr314-saloon.toml"), speed="60 km/h", betas="-8:8:2 deg", steers="-8:8:2 deg"
+    ),
+    "gg-diagram": lambda: vdyn.gg_diagram(car("tumftm-f1-2017.toml"), speeds="100:300:100 km/h", angles="0:180:30 deg"),
+    "lap": lambda: vdyn.lap(car("tumftm-f1-2017.toml"), track=VEHICLES / "tracks" / "monza.csv", step="20 m"),
+}
+
+
+@pytest.fixture(scope="module")
+def figures():
+    """command -> its figure, drawn (so that text and legends have their places)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    drawn = {}
+    for command, run in RUNS.items():
+        fig = run().plot()
+        fig.canvas.draw()
+        drawn[command] = fig
+    yield drawn
+    for fig in drawn.values():
+        plt.close(fig)
+
+
+def test_every_calculator_with_a_figure_is_audited():
+    from vdyn.calculators import CALCULATORS
+
+    assert {name for name, c in CALCULATORS.items() if c.figure is not None} == set(RUNS)
+
+
+def texts(fig) -> list[tuple[str, str]]:
+    """(where, text) of every title, axis label and legend entry of ``fig``."""
+    out = [("suptitle", fig.get_suptitle())]
+    for k, ax in enumerate(fig.axes):
+        out += [(f"axes {k} title", ax.get_title()), (f"axes {k} x", ax.get_xlabel()), (f"axes {k} y", ax.get_ylabel())]
+        legend = ax.get_legend()
+        if legend is not None:
+            out += [(f"axes {k} legend", t.get_text()) for t in legend.get_texts()]
+    return [(where, text) for where, text in out if text]
+
+
+def outside_mathtext(text: str) -> str:
+    return re.sub(r"\$[^$]*\$", "", text)
+
+
+@pytest.mark.parametrize("command", list(RUNS))
+def test_no_figure_text_has_an_underscore_outside_mathtext(figures, command):
+    """ψ_F is $\\psi_F$, never psi_F; a key name (road_load_power) is never a label."""
+    bad = [(where, text) for where, text in texts(figures[command]) if "_" in outside_mathtext(text)]
+    assert not bad, bad
+
+
+@pytest.mark.parametrize("command", list(RUNS))
+def test_every_axis_label_has_a_unit_in_brackets_or_is_declared_dimensionless(figures, command):
+    """One unit style, ``[N]``: no ``(N)``, no bare unit; a ratio's axis is declared so
+    (:data:`vdyn.plots.DIMENSIONLESS`)."""
+    from vdyn.plots import DIMENSIONLESS
+
+    fig = figures[command]
+    for k, ax in enumerate(fig.axes):
+        for label in (ax.get_xlabel(), ax.get_ylabel()):
+            if not label:
+                continue
+            assert re.search(r"\[[^\]]+\]", label) or label in DIMENSIONLESS, (command, k, label)
+            assert not re.search(r"\((N|m|s|deg|g|km/h|mph|lbf|kW|hp|Hz)\)", label), (command, k, label)
+
+
+def _points_inside(ax, box) -> int:
+    """The vertices of ``ax``'s curves and markers that lie inside ``box`` (a Path, display units)."""
+    inside = 0
+    for line in ax.get_lines():
+        x, y = (np.asarray(a, dtype=float) for a in line.get_data())
+        if x.size <= 2 and line.get_marker() in (None, "None", "", " "):
+            continue  # an axhline / axvline spans the axes: no data of its own
+        xy = np.column_stack([x, y])
+        xy = xy[np.all(np.isfinite(xy), axis=1)]
+        if xy.size:
+            inside += int(np.count_nonzero(box.contains_points(line.get_transform().transform(xy))))
+    for coll in ax.collections:
+        offsets = np.asarray(coll.get_offsets(), dtype=float)
+        if offsets.size and len(coll.get_paths()) <= 1:  # markers (a scatter), not a filled area
+            inside += int(np.count_nonzero(box.contains_points(coll.get_offset_transform().transform(offsets))))
+    return inside
+
+
+@pytest.mark.parametrize("command", list(RUNS))
+def test_every_legend_is_clear_of_the_data(figures, command):
+    """No vertex of a curve or marker of an axes lies under that axes' legend."""
+    from matplotlib.path import Path
+
+    fig = figures[command]
+    renderer = fig.canvas.get_renderer()
+    for k, ax in enumerate(fig.axes):
+        legend = ax.get_legend()
+        if legend is None:
+            continue
+        box = legend.get_window_extent(renderer)
+        corners = Path([(box.x0, box.y0), (box.x1, box.y0), (box.x1, box.y1), (box.x0, box.y1), (box.x0, box.y0)])
+        assert _points_inside(ax, corners) == 0, (command, k)
+
+
+def test_the_acceleration_curves_are_dense():
+    """Each gear's tractive force is drawn at 200 speeds or more, whatever the table's rows."""
+    fig = vdyn.acceleration(car("bma4723-drivetrain-problem.toml"), speeds="0:200:50 km/h").plot()
+    curves = [line for line in fig.axes[0].get_lines() if line.get_xdata().size > 2]
+    assert len(curves) >= 5 and all(line.get_xdata().size >= 200 for line in curves)
+
+
+def test_the_road_load_curves_are_dense_and_the_grade_line_is_drawn_when_the_title_names_it():
+    """Five rows (0:200:50 km/h) drew the quadratic drag as four straight segments; the curves
+    are now drawn at 200 speeds or more; on a 3 % grade the title names the dash-dot grade
+    line and the figure has it: the truck's 72 500 lbf times sin(atan 0.03) at every speed."""
+    from conftest import LBF
+
+    data = car("gillespie-heavy-truck.toml")
+    fig = vdyn.road_load(data.with_values({"road.grade": "3 %"}), speeds="0:200:50 km/h").plot()
+    top = fig.axes[0]
+    assert all(line.get_xdata().size >= 200 for line in top.get_lines())
+    assert "dash-dot: grade" in top.get_title()
+    (grade,) = [line for line in top.get_lines() if line.get_linestyle() == "-."]
+    assert np.allclose(grade.get_ydata(), 72_500 * LBF * np.sin(np.arctan(0.03)), rtol=1e-9)
+    drag = [line for line in top.get_lines() if line.get_linestyle() == "--"][0]
+    v, f = np.asarray(drag.get_xdata()) / 3.6, np.asarray(drag.get_ydata())
+    assert np.allclose(f[1:] / v[1:] ** 2, f[-1] / v[-1] ** 2)  # D = q C_D A: one parabola through 0
+    level = vdyn.road_load(data, speeds="0:200:50 km/h").plot()
+    assert "grade" not in level.axes[0].get_title()
+    assert not [line for line in level.axes[0].get_lines() if line.get_linestyle() == "-."]
