@@ -34,7 +34,7 @@ RUNS = {
     "understeer": lambda: vdyn.understeer(car("saab-9-3.toml"), radius="220 m", speeds="0:150:10 km/h"),
     "handling-diagram": lambda: vdyn.handling_diagram(car("saab-9-3.toml"), radius="100 m"),
     "combined-braking-envelope": lambda: vdyn.combined_braking_envelope(
-        car("rrl-lr314-saloon.toml"), decels="0:0.3:0.05 g"
+        car("rrl-lr314-saloon.toml"), decels="0:0.3:0.05 g", want={"rows", "figure"}
     ),
     "transient": lambda: vdyn.transient(car("tme102-problem3.toml"), speeds="20:200:20 km/h"),
     "tire": lambda: vdyn.tire(car("rrl-lr314-brush.toml"), compare=str(VEHICLES / "rrl-lr314-saloon.toml")),
@@ -50,7 +50,7 @@ RUNS = {
         car("rrl-lr314-saloon.toml"), speed="60 km/h", betas="-8:8:2 deg", steers="-8:8:2 deg"
     ),
     "gg-diagram": lambda: vdyn.gg_diagram(car("tumftm-f1-2017.toml"), speeds="100:300:100 km/h", angles="0:180:30 deg"),
-    "lap": lambda: vdyn.lap(car("tumftm-f1-2017.toml"), track=VEHICLES / "tracks" / "monza.csv", step="20 m"),
+    "lap": lambda: vdyn.lap(car("tumftm-f1-2017.toml"), track=VEHICLES / "tracks" / "norisring.csv", step="50 m"),
 }
 
 
@@ -70,6 +70,17 @@ def figures():
     yield drawn
     for fig in drawn.values():
         plt.close(fig)
+
+
+@pytest.fixture(autouse=True)
+def _closed():
+    """The figures a test opens closed after it (pyplot warns from 20 open figures on)."""
+    import matplotlib.pyplot as plt
+
+    before = set(plt.get_fignums())
+    yield
+    for number in set(plt.get_fignums()) - before:
+        plt.close(number)
 
 
 def test_every_calculator_with_a_figure_is_audited():
@@ -152,7 +163,7 @@ def test_every_legend_is_clear_of_the_data(figures, command):
 def test_the_acceleration_curves_are_dense():
     """Each gear's tractive force is drawn at 200 speeds or more, whatever the table's rows."""
     fig = vdyn.acceleration(car("bma4723-drivetrain-problem.toml"), speeds="0:200:50 km/h").plot()
-    curves = [line for line in fig.axes[0].get_lines() if line.get_xdata().size > 2]
+    curves = [line for line in fig.axes[0].get_lines() if np.asarray(line.get_xdata()).size > 2]
     assert len(curves) >= 5 and all(line.get_xdata().size >= 200 for line in curves)
 
 
@@ -175,3 +186,31 @@ def test_the_road_load_curves_are_dense_and_the_grade_line_is_drawn_when_the_tit
     level = vdyn.road_load(data, speeds="0:200:50 km/h").plot()
     assert "grade" not in level.axes[0].get_title()
     assert not [line for line in level.axes[0].get_lines() if line.get_linestyle() == "-."]
+
+
+def test_a_radius_in_a_title_is_in_metres_or_feet():
+    """With --units us the radius of a turn is in ft (a length's US unit, in, printed
+    'R = 3600 in' for 300 ft); in SI in m."""
+    sedan_car = car("gillespie-rwd-sedan.toml")
+    on = {"speed": "60 mph", "radius": "300 ft", "cross_slope": "3 deg"}
+    assert "R = 300 ft" in vdyn.rollover(sedan_car, **on).plot(units="us").axes[0].get_title()
+    assert "R = 91.44 m" in vdyn.rollover(sedan_car, **on).plot().axes[0].get_title()
+    under = vdyn.understeer(car("saab-9-3.toml"), radius="300 ft", speeds="0:100:10 mph").plot(units="us")
+    assert "R = 300 ft" in under.axes[0].get_title()
+    envelope = vdyn.combined_braking_envelope(car("rrl-lr314-saloon.toml"), radius="150 ft", decels="0:0.2:0.1 g")
+    assert "R = 150 ft" in envelope.plot(units="us").axes[0].get_title()
+
+
+def test_the_rollover_side_loads_are_dense_up_to_the_rollover_speed():
+    """The rows every 10 km/h ended the side loads at 130 km/h, the rollover at 135: drawn at
+    301 speeds, the inner side's load falls to under 1 % of its value at rest within one step
+    below the rollover speed (where that load is zero by definition)."""
+    result = vdyn.rollover(
+        car("gillespie-rwd-sedan.toml"), speed="60 mph", radius="300 ft", cross_slope="3 deg", speeds="0:160:10 km/h"
+    )
+    (outer, inner) = [line for line in result.plot().axes[0].get_lines() if np.asarray(line.get_xdata()).size > 2]
+    v, f = np.asarray(inner.get_xdata(), dtype=float), np.asarray(inner.get_ydata(), dtype=float)
+    assert v.size >= 200
+    last = v[np.isfinite(f)][-1]
+    roll = result.summary["rollover_speed"] * 3.6
+    assert roll - 160 / 300 <= last <= roll and f[np.isfinite(f)][-1] < 0.01 * f[0]

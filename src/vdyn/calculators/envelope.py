@@ -35,7 +35,7 @@ from vdyn.physics.envelope_limits import (
 from vdyn.plots import panels
 from vdyn.progress import phases
 from vdyn.result import WANT_ALL, Column, Result
-from vdyn.units import in_g
+from vdyn.units import display_unit, in_display, in_g
 from vdyn.vehicle import Vehicle
 
 DEFAULT_DECELS_G = [round(0.01 * i, 10) for i in range(51)]  # 0:0.5:0.01 g
@@ -339,7 +339,8 @@ def figure(plt, results, units, ax=None):
                     label=f"{r.vehicle}: {kind}",
                     facecolors="none" if marker == "o" else None,
                 )
-        ax.set_title(f"Braking in a turn, R = {d['radius']:.3g} m (LR 314 Fig. 13)")
+        radius = f"{in_display(d['radius'], 'distance', units):.3g} {display_unit('distance', units)}"
+        ax.set_title(f"Braking in a turn, R = {radius} (LR 314 Fig. 13)")
     ax.set_xlabel("deceleration [g]")
     ax.set_ylabel("maximum cornering acceleration [g]")
     ax.text(

@@ -22,9 +22,9 @@ from vdyn.options import MAX_SPEED, Bounds
 from vdyn.physics import loads
 from vdyn.physics import rollover as phys
 from vdyn.physics.loads import mass_of_weight
-from vdyn.plots import axis_label, column, mark_speed, panels, summary_value
+from vdyn.plots import axis_label, mark_speed, panels, summary_value
 from vdyn.result import Column, Result
-from vdyn.units import display_size, display_unit
+from vdyn.units import display_size, display_unit, in_display
 from vdyn.vehicle import Vehicle
 
 KPH, MPH = display_size("speed"), display_size("speed", "us")  # m/s
@@ -222,7 +222,23 @@ def rollover_batch(
         # NHTSA's SSF = t/(2h), t the mean track (rollover_threshold_g uses the load-weighted one)
         (Column("static_stability_factor"), per_point(phys.static_stability_factor(tf, tr, h))),
     ]
-    return SweepResult("rollover", vehicle.name, vehicle.source, points, summary, COLUMNS, rows, n, notes)
+    result = SweepResult("rollover", vehicle.name, vehicle.source, points, summary, COLUMNS, rows, n, notes)
+    if points == 1 and n:  # the figure's curves: the side loads at PLOT_POINTS speeds over the rows' range
+        dense = np.linspace(float(np.min(v)), float(np.max(v)), PLOT_POINTS)
+        with np.errstate(all="ignore"):
+            d_y, d_z = phys.vehicle_accelerations(dense**2 / radius, phi)
+            d_in, d_out, _ = _side_loads(mass, d_y, d_z, track, h)
+        result.plot_data = {
+            "speed": dense,
+            "inner": np.broadcast_to(np.asarray(d_in, dtype=float), (1, PLOT_POINTS))[0],
+            "outer": np.broadcast_to(np.asarray(d_out, dtype=float), (1, PLOT_POINTS))[0],
+        }
+    return result
+
+
+#: Speeds of the figure's curves (the rows' speeds would draw the side loads as a polyline that
+#: stops a row short of the rollover speed)
+PLOT_POINTS = 301
 
 
 def _nan(values):
@@ -231,29 +247,34 @@ def _nan(values):
 
 def figure(plt, results, units, ax=None):
     """The figure (``--plot``, :meth:`vdyn.result.Result.plot`): Side loads against speed on the
-    curve, rollover speed marked (Gillespie ch. 9, 2-D model)."""
+    curve, drawn at :data:`PLOT_POINTS` speeds over the rows' range, rollover speed marked
+    (Gillespie ch. 9, 2-D model)."""
     fig, ax = panels(plt, ax, (1, 1), figsize=(7, 5))
     for r in results:
-        v = column(r, "speed", units)
-        line = ax.plot(v, _nan(column(r, "outer_side_load", units)), label=f"{r.vehicle}: outer side")[0]
+        d = r.plot_data
+        if not d:
+            continue
+        v = in_display(d["speed"], "speed", units)
+        line = ax.plot(v, in_display(d["outer"], "force", units), label=f"{r.vehicle}: outer side")[0]
         ax.plot(
             v,
-            _nan(column(r, "inner_side_load", units)),
+            in_display(d["inner"], "force", units),
             color=line.get_color(),
             linestyle="--",
             label=f"{r.vehicle}: inner side",
         )
         mark_speed([ax], summary_value(r, "rollover_speed", units), "rollover", line.get_color(), ":", v)
     r0 = results[0]
+    radius = in_display(r0.summary["radius"], "distance", units)
     ax.set_title(
-        f"Side loads on R = {summary_value(r0, 'radius', units):.4g} {'in' if units == 'us' else 'm'}, "
+        f"Side loads on R = {radius:.4g} {display_unit('distance', units)}, "
         f"cross slope {summary_value(r0, 'cross_slope', units):.3g} deg"
     )
     ax.set_xlabel(axis_label(r0, "speed", units))
     ax.set_ylabel(f"side load [{display_unit('force', units)}]")  # both sides' lines
-    ax.set_xlim(
-        min(min(column(r, "speed", units)) for r in results), max(max(column(r, "speed", units)) for r in results)
-    )
+    speeds = [in_display(r.plot_data["speed"], "speed", units) for r in results if r.plot_data]
+    if speeds:
+        ax.set_xlim(min(float(x[0]) for x in speeds), max(float(x[-1]) for x in speeds))
     ax.set_ylim(bottom=0)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)

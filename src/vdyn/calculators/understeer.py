@@ -24,7 +24,7 @@ from vdyn.physics import understeer as phys
 from vdyn.physics.aero import air_drag_factor, drive_front_share
 from vdyn.plots import axis_label, column, mark_speed, panels, summary_value
 from vdyn.result import Column, Result
-from vdyn.units import display_size, in_display
+from vdyn.units import display_size, display_unit, in_display
 from vdyn.vehicle import Vehicle
 
 #: the two-axle keys only where the vehicle is not of [[axles]] (those it reads from its axles)
@@ -492,10 +492,8 @@ def figure(plt, results, units, ax=None):
         for name, text in (("characteristic_speed", "char."), ("critical_speed", "crit.")):
             mark_speed([top, bottom], summary_value(r, name, units), text, line.get_color(), "--", v)
     top.set_ylabel(axis_label(results[0], "steer_angle", units))
-    top.set_title(
-        f"Steady-state cornering, R = {summary_value(results[0], 'radius', units):.4g} "
-        f"{'in' if units == 'us' else 'm'} (dotted: Ackermann)"
-    )
+    radius = in_display(results[0].summary["radius"], "distance", units)  # ft, not in, in US units
+    top.set_title(f"Steady-state cornering, R = {radius:.4g} {display_unit('distance', units)} (dotted: Ackermann)")
     bottom.set_ylabel(axis_label(results[0], "yaw_velocity_gain", units))
     bottom.set_xlabel(axis_label(results[0], "speed", units))
     for ax in (top, bottom):
