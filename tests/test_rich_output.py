@@ -194,6 +194,20 @@ def test_one_envelope_run_shows_a_bar_of_its_phases_on_a_terminal_only(monkeypat
     assert stream.getvalue() == ""
 
 
+def test_notes_on_a_terminal_are_wrapped_at_its_width_and_one_line_each_on_a_pipe(monkeypatch):
+    """A 238-character note on an 80-column terminal was broken by the terminal inside words;
+    on a terminal each note is wrapped at spaces within the width (further lines indented), on a
+    pipe it stays one line (for grep and CI logs); the words are the same."""
+    monkeypatch.setenv("COLUMNS", "60")
+    code, _, err = on_terminal("understeer", SAAB, "--no-color")
+    assert code == 0 and err
+    assert all(len(line) <= 60 for line in err.splitlines()), err
+    assert [line for line in err.splitlines() if not line.startswith(("note: ", "  "))] == []
+    _, _, piped, _ = cli("understeer", SAAB)
+    assert max(len(line) for line in piped.splitlines()) > 60
+    assert err.split() == piped.split() and err.count("note: ") == piped.count("note: ")
+
+
 # ---- figures (item 7) --------------------------------------------------------------------------
 
 

@@ -446,15 +446,19 @@ def write_json(results: Sequence[Result | SweepResult], units: str, out: TextIO)
 
 def write_notes(results: Sequence[Result | SweepResult], err: TextIO | None = None, color: bool | None = None) -> None:
     """Each note once per vehicle, one line each, on stderr (never in the table or CSV);
-    ``color`` (the table format's, not None) dims them on a terminal (through rich)."""
+    ``color`` (the table format's, not None) dims them on a terminal (through rich). On a
+    terminal a note longer than its width is wrapped at spaces, its further lines indented
+    two spaces (the terminal would break it inside a word); a pipe or file gets one line."""
     err = err or sys.stderr
     seen: set[tuple[str, str]] = set()
     lines = []
+    width = terminal_width(err) if _isatty(err) else None
     for r in results:
         for note in r.notes:
             if (r.vehicle, note) not in seen:
                 seen.add((r.vehicle, note))
-                lines.append(one_line(f"note: {' '.join(r.vehicle.split())}: {' '.join(note.split())}") + "\n")
+                line = one_line(f"note: {' '.join(r.vehicle.split())}: {' '.join(note.split())}")
+                lines += _wrapped(line, width)
     try:
         if color is not None and lines and styled(err, color):
             write_blocks(err, [(line[:-1], "dim") for line in lines], color)
@@ -463,6 +467,17 @@ def write_notes(results: Sequence[Result | SweepResult], err: TextIO | None = No
         err.flush()
     except (OSError, ValueError, AttributeError):
         pass  # stderr closed or full: the notes are information, the results still stand
+
+
+def _wrapped(line: str, width: int | None) -> list[str]:
+    """``line`` as lines of at most ``width`` characters (None: as it is), each ending in a
+    newline: broken at spaces only (a word longer than the width stays whole)."""
+    if width is None or len(line) <= width:
+        return [line + "\n"]
+    import textwrap
+
+    parts = textwrap.wrap(line, width, subsequent_indent="  ", break_long_words=False, break_on_hyphens=False)
+    return [part + "\n" for part in parts]
 
 
 def write_csv(
