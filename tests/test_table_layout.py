@@ -111,6 +111,19 @@ def test_a_column_prints_the_decimals_its_values_need_to_differ_within_its_resol
     assert format_numbers([1234.23456, 1234.43456], "force", "si", "table") == ["1,234", "1,234"]
 
 
+def test_a_metric_compared_across_vehicles_has_one_decimal_count():
+    """In the comparison summary a row is a metric: its vehicles' values share their decimals
+    (the cornering problem car's rear stiffness printed 817.3 next to the SAAB's 1,415, its
+    equivalent wheelbase 2.56 next to 2.675)."""
+    out = table("understeer", str(VEHICLES / "bma4723-course-car.toml"), SAAB)
+    rows = [line.rsplit(None, 2) for line in out.splitlines() if "[" in line and not line.startswith(" ")]
+    compared = [(r[0], decimals(r[1]), decimals(r[2])) for r in rows if len(r) == 3]
+    numeric = [(name, a, b) for name, a, b in compared if a is not None and b is not None and r"—" not in name]
+    assert len(numeric) >= 8
+    assert [(name, a, b) for name, a, b in numeric if a != b and not (a == 0 == b)] == []
+    assert ("rear cornering stiffness [N/deg]", 0, 0) in numeric and ("equivalent wheelbase [m]", 3, 3) in numeric
+
+
 def test_every_numeric_kind_has_a_resolution_in_both_unit_systems():
     from vdyn.resolution import RESOLUTION, resolution_decimals
     from vdyn.result import NUMERIC_KINDS

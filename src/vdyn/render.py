@@ -751,9 +751,11 @@ def _compared(results: list[Result], units: str, width: int | None) -> list[Bloc
             metrics.setdefault(c.key(), c)
     if metrics:
         summary = [GridColumn("", [_label(c, units) for c in metrics.values()], right=False)]
-        for i, r in enumerate(results, 1):
-            given = {c.key(): v for c, v in r.entries}
-            summary.append(GridColumn(str(i), [_cell(c, given.get(k), units) for k, c in metrics.items()]))
+        given = [{c.key(): v for c, v in r.entries} for r in results]
+        # a metric's values of the vehicles formatted together: one decimal count per row
+        by_metric = [cells(c, [g.get(k) for g in given], units, "table") for k, c in metrics.items()]
+        for i in range(len(results)):
+            summary.append(GridColumn(str(i + 1), [texts[i] for texts in by_metric]))
         blocks += [("", ""), Grid(summary, width)]
     if not any(r.columns for r in results):
         return blocks
