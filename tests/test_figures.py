@@ -5,6 +5,7 @@ the data, curves drawn densely where the physics is a curve, and the lines a tit
 from __future__ import annotations
 
 import re
+from dataclasses import dataclass
 
 import numpy as np
 import pytest
@@ -54,41 +55,6 @@ RUNS = {
 }
 
 
-@pytest.fixture(scope="module")
-def figures():
-    """command -> its figure, drawn (so that text and legends have their places)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    drawn = {}
-    for command, run in RUNS.items():
-        fig = run().plot()
-        fig.canvas.draw()
-        drawn[command] = fig
-    yield drawn
-    for fig in drawn.values():
-        plt.close(fig)
-
-
-@pytest.fixture(autouse=True)
-def _closed():
-    """The figures a test opens closed after it (pyplot warns from 20 open figures on)."""
-    import matplotlib.pyplot as plt
-
-    before = set(plt.get_fignums())
-    yield
-    for number in set(plt.get_fignums()) - before:
-        plt.close(number)
-
-
-def test_every_calculator_with_a_figure_is_audited():
-    from vdyn.calculators import CALCULATORS
-
-    assert {name for name, c in CALCULATORS.items() if c.figure is not None} == set(RUNS)
-
-
 def texts(fig) -> list[tuple[str, str]]:
     """(where, text) of every title, axis label and legend entry of ``fig``."""
     out = [("suptitle", fig.get_suptitle())]
@@ -98,32 +64,6 @@ def texts(fig) -> list[tuple[str, str]]:
         if legend is not None:
             out += [(f"axes {k} legend", t.get_text()) for t in legend.get_texts()]
     return [(where, text) for where, text in out if text]
-
-
-def outside_mathtext(text: str) -> str:
-    return re.sub(r"\$[^$]*\$", "", text)
-
-
-@pytest.mark.parametrize("command", list(RUNS))
-def test_no_figure_text_has_an_underscore_outside_mathtext(figures, command):
-    """ψ_F is $\\psi_F$, never psi_F; a key name (road_load_power) is never a label."""
-    bad = [(where, text) for where, text in texts(figures[command]) if "_" in outside_mathtext(text)]
-    assert not bad, bad
-
-
-@pytest.mark.parametrize("command", list(RUNS))
-def test_every_axis_label_has_a_unit_in_brackets_or_is_declared_dimensionless(figures, command):
-    """One unit style, ``[N]``: no ``(N)``, no bare unit; a ratio's axis is declared so
-    (:data:`vdyn.plots.DIMENSIONLESS`)."""
-    from vdyn.plots import DIMENSIONLESS
-
-    fig = figures[command]
-    for k, ax in enumerate(fig.axes):
-        for label in (ax.get_xlabel(), ax.get_ylabel()):
-            if not label:
-                continue
-            assert re.search(r"\[[^\]]+\]", label) or label in DIMENSIONLESS, (command, k, label)
-            assert not re.search(r"\((N|m|s|deg|g|km/h|mph|lbf|kW|hp|Hz)\)", label), (command, k, label)
 
 
 def _points_inside(ax, box) -> int:
@@ -144,20 +84,91 @@ def _points_inside(ax, box) -> int:
     return inside
 
 
-@pytest.mark.parametrize("command", list(RUNS))
-def test_every_legend_is_clear_of_the_data(figures, command):
-    """No vertex of a curve or marker of an axes lies under that axes' legend."""
+def under_legends(fig) -> list[tuple[int, int]]:
+    """(axes, vertices of its data under its legend) of every axes with a legend of ``fig``, drawn."""
     from matplotlib.path import Path
 
-    fig = figures[command]
     renderer = fig.canvas.get_renderer()
+    out = []
     for k, ax in enumerate(fig.axes):
         legend = ax.get_legend()
-        if legend is None:
-            continue
-        box = legend.get_window_extent(renderer)
-        corners = Path([(box.x0, box.y0), (box.x1, box.y0), (box.x1, box.y1), (box.x0, box.y1), (box.x0, box.y0)])
-        assert _points_inside(ax, corners) == 0, (command, k)
+        if legend is not None:
+            box = legend.get_window_extent(renderer)
+            corners = Path([(box.x0, box.y0), (box.x1, box.y0), (box.x1, box.y1), (box.x0, box.y1), (box.x0, box.y0)])
+            out.append((k, _points_inside(ax, corners)))
+    return out
+
+
+@dataclass
+class Audit:
+    """What the rules read of one figure, drawn (the figure itself closed)."""
+
+    texts: list[tuple[str, str]]
+    axis_labels: list[tuple[int, str]]
+    under_legends: list[tuple[int, int]]
+
+
+@pytest.fixture(scope="module")
+def audits() -> dict[str, Audit]:
+    """command -> the audit of its figure, drawn (so that text and legends have their places)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = {}
+    for command, run in RUNS.items():
+        fig = run().plot()
+        fig.canvas.draw()
+        labels = [(k, label) for k, ax in enumerate(fig.axes) for label in (ax.get_xlabel(), ax.get_ylabel()) if label]
+        out[command] = Audit(texts(fig), labels, under_legends(fig))
+        plt.close(fig)
+    return out
+
+
+@pytest.fixture(autouse=True)
+def _closed():
+    """No figure left open (pyplot warns from 20 open figures on, and other tests' figures
+    may be open in this process)."""
+    import matplotlib.pyplot as plt
+
+    plt.close("all")
+    yield
+    plt.close("all")
+
+
+def test_every_calculator_with_a_figure_is_audited():
+    from vdyn.calculators import CALCULATORS
+
+    assert {name for name, c in CALCULATORS.items() if c.figure is not None} == set(RUNS)
+
+
+def outside_mathtext(text: str) -> str:
+    return re.sub(r"\$[^$]*\$", "", text)
+
+
+@pytest.mark.parametrize("command", list(RUNS))
+def test_no_figure_text_has_an_underscore_outside_mathtext(audits, command):
+    """ψ_F is $\\psi_F$, never psi_F; a key name (road_load_power) is never a label."""
+    bad = [(where, text) for where, text in audits[command].texts if "_" in outside_mathtext(text)]
+    assert not bad, bad
+
+
+@pytest.mark.parametrize("command", list(RUNS))
+def test_every_axis_label_has_a_unit_in_brackets_or_is_declared_dimensionless(audits, command):
+    """One unit style, ``[N]``: no ``(N)``, no bare unit; a ratio's axis is declared so
+    (:data:`vdyn.plots.DIMENSIONLESS`)."""
+    from vdyn.plots import DIMENSIONLESS
+
+    for k, label in audits[command].axis_labels:
+        assert re.search(r"\[[^\]]+\]", label) or label in DIMENSIONLESS, (command, k, label)
+        assert not re.search(r"\((N|m|s|deg|g|km/h|mph|lbf|kW|hp|Hz)\)", label), (command, k, label)
+
+
+@pytest.mark.parametrize("command", list(RUNS))
+def test_every_legend_is_clear_of_the_data(audits, command):
+    """No vertex of a curve or marker of an axes lies under that axes' legend."""
+    assert [(k, n) for k, n in audits[command].under_legends if n] == []
 
 
 def test_the_acceleration_curves_are_dense():
