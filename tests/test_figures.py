@@ -225,3 +225,17 @@ def test_the_rollover_side_loads_are_dense_up_to_the_rollover_speed():
     last = v[np.isfinite(f)][-1]
     roll = result.summary["rollover_speed"] * 3.6
     assert roll - 160 / 300 <= last <= roll and f[np.isfinite(f)][-1] < 0.01 * f[0]
+
+
+def test_the_tractive_effort_corners_are_at_the_engine_maps_points():
+    """The torque table is linear between its points (contract §6), so each gear's curve has
+    corners there; first gear's peak is the table's 272.6 N·m at 4400 rpm, 272.6 × 4.28 × 2.92
+    × 0.966 × 0.99 / 0.3198 = 10 188 N at 4400 rpm × 2π/60 × 0.3198 m / (4.28 × 2.92) = 42.45
+    km/h (Gillespie's 2290 lb at 26.4 mph): the curve passes through it, not a sample beside it."""
+    fig = vdyn.acceleration(car("bma4723-drivetrain-problem.toml")).plot()
+    first = [line for line in fig.axes[0].get_lines() if np.asarray(line.get_xdata()).size > 2][0]
+    v, f = np.asarray(first.get_xdata(), dtype=float), np.asarray(first.get_ydata(), dtype=float)
+    peak = 272.6 * 4.28 * 2.92 * 0.966 * 0.99 / 0.3198
+    at = 4400 * 2 * np.pi / 60 * 0.3198 / (4.28 * 2.92) * 3.6
+    k = int(np.nanargmax(f))
+    assert f[k] == pytest.approx(peak, rel=1e-9) and v[k] == pytest.approx(at, rel=1e-9)

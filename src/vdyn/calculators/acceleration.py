@@ -322,9 +322,18 @@ def acceleration(
     return Result("acceleration", vehicle.name, vehicle.source, summary, columns, rows, notes, plot_data=plot)
 
 
+#: Speeds of each gear's curve in the figure, idle to redline (the engine map's points added)
+PLOT_POINTS = 200
+
+
 def _gear_curve(car, k):
+    """Gear k's tractive force at :data:`PLOT_POINTS` road speeds from idle to redline and at
+    the road speed of each of the engine map's points between: the map is interpolated
+    piecewise-linearly between its points (contract §6), so the curve's corners are drawn
+    where the map puts them (its tabulated peak among them), not cut off between samples."""
     lo, hi = car.speed_range(k)
-    v = np.linspace(lo, hi, 200)
+    points = phys.road_speed(np.asarray(car.curve_speeds, dtype=float), car.overall_ratio(k), car.tire_radius)
+    v = np.union1d(np.linspace(lo, hi, PLOT_POINTS), points[(points > lo) & (points < hi)])
     return v, car.engine_force(k, v)
 
 
@@ -403,7 +412,7 @@ def figure(plt, results, units, ax=None):
     diagram (Gillespie Fig. 2.4): each gear's tractive force from the engine map against road
     speed, the road load and the traction limit."""
     speed, force = quantity("speed").display(units), quantity("force").display(units)
-    fig, ax = panels(plt, ax, (1, 1), figsize=(7, 5))
+    fig, ax = panels(plt, ax, (1, 1), figsize=(7, 6))
     for r in results:
         d = r.plot_data
         if not d:
@@ -415,7 +424,7 @@ def figure(plt, results, units, ax=None):
                 np.asarray(v) / speed.size,
                 f / force.size,
                 color=color,
-                label=f"{r.vehicle}: tractive effort (gears 1-{len(d['gears'])})" if k == 0 else None,
+                label=f"{r.vehicle}: tractive effort, gears 1–{len(d['gears'])}" if k == 0 else None,
             )[0]
             color = line.get_color()
             ax.annotate(
@@ -445,7 +454,14 @@ def figure(plt, results, units, ax=None):
     ax.set_xlim(left=0)
     ax.set_ylim(bottom=0)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8)
+    # under the axes, clear of the curves (the first gear's peak reaches the top corners)
+    ax.legend(
+        fontsize=8,
+        loc="upper center",
+        bbox_to_anchor=(0.5, -0.13),
+        title="the engine map is linear between its points: the curves' corners",
+        title_fontsize=7,
+    )
     return fig
 
 
