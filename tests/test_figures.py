@@ -67,16 +67,20 @@ def texts(fig) -> list[tuple[str, str]]:
 
 
 def _points_inside(ax, box) -> int:
-    """The vertices of ``ax``'s curves and markers that lie inside ``box`` (a Path, display units)."""
+    """The points of ``ax``'s curves (their vertices and along their segments) and markers that
+    lie inside ``box`` (a Path, display units)."""
     inside = 0
     for line in ax.get_lines():
         x, y = (np.asarray(a, dtype=float) for a in line.get_data())
         if x.size <= 2 and line.get_marker() in (None, "None", "", " "):
             continue  # an axhline / axvline spans the axes: no data of its own
-        xy = np.column_stack([x, y])
-        xy = xy[np.all(np.isfinite(xy), axis=1)]
-        if xy.size:
-            inside += int(np.count_nonzero(box.contains_points(line.get_transform().transform(xy))))
+        pts = line.get_transform().transform(np.column_stack([x, y]))
+        if line.get_linestyle() not in ("None", "", " ") and len(pts) > 1:  # the segments too, 16 points each
+            t = np.linspace(0.0, 1.0, 16, endpoint=False)[:, None, None]
+            pts = np.concatenate([(pts[:-1] + t * (pts[1:] - pts[:-1])).reshape(-1, 2), pts[-1:]])
+        pts = pts[np.all(np.isfinite(pts), axis=1)]
+        if pts.size:
+            inside += int(np.count_nonzero(box.contains_points(pts)))
     for coll in ax.collections:
         offsets = np.asarray(coll.get_offsets(), dtype=float)
         if offsets.size and len(coll.get_paths()) <= 1:  # markers (a scatter), not a filled area
@@ -167,7 +171,7 @@ def test_every_axis_label_has_a_unit_in_brackets_or_is_declared_dimensionless(au
 
 @pytest.mark.parametrize("command", list(RUNS))
 def test_every_legend_is_clear_of_the_data(audits, command):
-    """No vertex of a curve or marker of an axes lies under that axes' legend."""
+    """No curve (vertex or segment) or marker of an axes passes under that axes' legend."""
     assert [(k, n) for k, n in audits[command].under_legends if n] == []
 
 
