@@ -17,6 +17,7 @@ from typing import Any, Literal, TextIO
 import numpy as np
 
 from vdyn.errors import one_line
+from vdyn.resolution import resolution_decimals
 from vdyn.result import NUMERIC_KINDS, Column, ColumnRows, Exact, Result, SweepResult
 from vdyn.units import QUANTITIES
 
@@ -88,7 +89,7 @@ def format_numbers(values: Any, kind: str, units: str = "si", style: str = "csv"
     if kind == "count":
         text = [str(int(v)) for v in np.where(finite, shown, 0.0).tolist()]
     elif style == "table":
-        text = table_numbers(shown)
+        text = table_numbers(shown, resolution_decimals(kind, units))
     elif exact:
         text = ("%r\0" * shown.size % tuple(np.where(finite, shown, 0.0).tolist())).split("\0")[:-1]
     else:
@@ -184,24 +185,35 @@ def given_decimals(values: np.ndarray) -> int | None:
     return None
 
 
-def column_decimals(values: np.ndarray) -> int:
+def column_decimals(values: np.ndarray, resolution: int | None = None) -> int:
     """One decimal count for a table column of finite display values, so that its decimal
     points align: the values' own when they are all short decimals (the user's, as given),
-    else enough for four significant digits of the largest (none from 1000 up), at most 6."""
+    else enough for four significant digits of the largest (none from 1000 up), at most 6;
+    with the ``resolution`` of the column's quantity (its decimals,
+    :func:`vdyn.resolution.resolution_decimals`) never more than it, and more (up to it) where
+    two different values would otherwise print alike."""
     d = given_decimals(values)
     if d is not None:
         return d
     largest = float(np.max(np.abs(values)))
-    return min(6, max(0, 3 - math.floor(math.log10(largest)))) if largest > 0 else 0
+    d = min(6, max(0, 3 - math.floor(math.log10(largest)))) if largest > 0 else 0
+    if resolution is None:
+        return d
+    d = min(d, resolution)
+    distinct = np.unique(values)
+    while d < resolution and np.unique(np.round(distinct, d)).size < distinct.size:
+        d += 1
+    return d
 
 
-def table_numbers(shown: np.ndarray) -> list[str]:
+def table_numbers(shown: np.ndarray, resolution: int | None = None) -> list[str]:
     """A table column's numbers (display units) with one decimal count
-    (:func:`column_decimals`), thousands separated, "—" where not finite, never ``-0``."""
+    (:func:`column_decimals`, within the quantity's ``resolution`` decimals), thousands
+    separated, "—" where not finite, never ``-0``."""
     finite = np.isfinite(shown)
     if not finite.any():
         return ["—"] * shown.size
-    d = column_decimals(shown[finite])
+    d = column_decimals(shown[finite], resolution)
     zero = f"{0.0:,.{d}f}"
     text = []
     for v, ok in zip(shown.tolist(), finite.tolist(), strict=True):
@@ -434,15 +446,19 @@ def write_json(results: Sequence[Result | SweepResult], units: str, out: TextIO)
 
 def write_notes(results: Sequence[Result | SweepResult], err: TextIO | None = None, color: bool | None = None) -> None:
     """Each note once per vehicle, one line each, on stderr (never in the table or CSV);
-    ``color`` (the table format's, not None) dims them on a terminal (through rich)."""
+    ``color`` (the table format's, not None) dims them on a terminal (through rich). On a
+    terminal a note longer than its width is wrapped at spaces, its further lines indented
+    two spaces (the terminal would break it inside a word); a pipe or file gets one line."""
     err = err or sys.stderr
     seen: set[tuple[str, str]] = set()
     lines = []
+    width = terminal_width(err) if _isatty(err) else None
     for r in results:
         for note in r.notes:
             if (r.vehicle, note) not in seen:
                 seen.add((r.vehicle, note))
-                lines.append(one_line(f"note: {' '.join(r.vehicle.split())}: {' '.join(note.split())}") + "\n")
+                line = one_line(f"note: {' '.join(r.vehicle.split())}: {' '.join(note.split())}")
+                lines += _wrapped(line, width)
     try:
         if color is not None and lines and styled(err, color):
             write_blocks(err, [(line[:-1], "dim") for line in lines], color)
@@ -451,6 +467,17 @@ def write_notes(results: Sequence[Result | SweepResult], err: TextIO | None = No
         err.flush()
     except (OSError, ValueError, AttributeError):
         pass  # stderr closed or full: the notes are information, the results still stand
+
+
+def _wrapped(line: str, width: int | None) -> list[str]:
+    """``line`` as lines of at most ``width`` characters (None: as it is), each ending in a
+    newline: broken at spaces only (a word longer than the width stays whole)."""
+    if width is None or len(line) <= width:
+        return [line + "\n"]
+    import textwrap
+
+    parts = textwrap.wrap(line, width, subsequent_indent="  ", break_long_words=False, break_on_hyphens=False)
+    return [part + "\n" for part in parts]
 
 
 def write_csv(
@@ -724,9 +751,11 @@ def _compared(results: list[Result], units: str, width: int | None) -> list[Bloc
             metrics.setdefault(c.key(), c)
     if metrics:
         summary = [GridColumn("", [_label(c, units) for c in metrics.values()], right=False)]
-        for i, r in enumerate(results, 1):
-            given = {c.key(): v for c, v in r.entries}
-            summary.append(GridColumn(str(i), [_cell(c, given.get(k), units) for k, c in metrics.items()]))
+        given = [{c.key(): v for c, v in r.entries} for r in results]
+        # a metric's values of the vehicles formatted together: one decimal count per row
+        by_metric = [cells(c, [g.get(k) for g in given], units, "table") for k, c in metrics.items()]
+        for i in range(len(results)):
+            summary.append(GridColumn(str(i + 1), [texts[i] for texts in by_metric]))
         blocks += [("", ""), Grid(summary, width)]
     if not any(r.columns for r in results):
         return blocks
