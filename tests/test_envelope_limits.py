@@ -16,7 +16,7 @@ from reference_envelope import Reference
 from vdyn.calculators.envelope import build_car
 from vdyn.errors import InputError
 from vdyn.physics import envelope as phys
-from vdyn.physics.envelope_limits import envelope_summary, max_cornering
+from vdyn.physics.envelope_limits import FOLD_PIN, envelope_summary, max_cornering, switch_root
 from vdyn.runner import calculate, compute, parse_options
 from vdyn.spec.loader import load_spec
 from vdyn.vehicle import Vehicle
@@ -96,3 +96,76 @@ def test_a_limit_is_the_independent_reference_solutions(name, m):
     n, why = Reference(car, radius=45.8).limit(m)
     assert float(got.limit[0]) == pytest.approx(n, abs=2e-5)
     assert got.why[0] == why
+
+
+def _branch_ploughs(car, path, m, z, X, kind, locked, step=2e-4, smallest=1e-11):
+    """A deliberately simple label of the deceleration ``m`` for the spin-to-plough test: the
+    branch followed upward in the fold's coordinate ζ from (m, ζ) (pinned solves, steps of at
+    most ``step``, halved until each step continues the last state's branch: the trapezoid rule
+    holds for n over the step, and the states at a quarter, half and three quarters of it exist
+    and lie near the chord) ploughs (True) if dn/dζ reaches zero while eq. 33's margin holds,
+    and spins (False) if the margin fails first or the branch cannot be continued (ζ turns)."""
+
+    def pinned(at, value, start):
+        return phys.solve(
+            car,
+            path,
+            np.array([m]),
+            np.zeros(1),
+            start=start,
+            kind=np.array([kind]),
+            value=np.array([value]),
+            patterns=False,
+            locked=locked,
+            axle_locks=False,
+        )
+
+    st = pinned(m, z, X)
+    assert st.exists[0] and st.tangent[7, 0] > 0 and st.margin[0] > 0
+    X, n, g, h = st.X.copy(), st.n[0], st.tangent[7, 0], step
+    while h > smallest:
+        new = pinned(m, z + h, X + st.tangent * h)
+        ok = bool(new.exists[0])
+        if ok:
+            dn, g_new = new.n[0] - n, new.tangent[7, 0]
+            ok = abs(dn - 0.5 * (g + g_new) * h) <= 0.025 * (abs(g) + abs(g_new)) * h + 1e-14
+        if ok:
+            bound = 0.25 * abs(g - g_new) * h + 0.05 * abs(dn) + 1e-13
+            for u in (0.25, 0.5, 0.75):
+                q = pinned(m, z + u * h, X + st.tangent * u * h)
+                ok = ok and bool(q.exists[0]) and abs(q.n[0] - (n + u * dn)) <= bound
+        if not ok:
+            h *= 0.5
+            continue
+        st, z, X, n, g = new, z + h, new.X.copy(), new.n[0], new.tangent[7, 0]
+        if not st.margin[0] > 0:
+            return False
+        if g <= 0:
+            return True
+        h = min(1.5 * h, step)
+    return False
+
+
+def test_spin_to_plough_is_where_the_branch_starts_to_fold():
+    """Issue 27 item 4: the change from spin to plough was a bisection of the searches' labels
+    (126 limit searches a summary), whose labels flicker within about 1e-4 g of the change
+    (saloon at 45.8 m: 0.1737146 g). It is now the root of its own event, where the branch's
+    fold at the front appears (switch_root). Against a deliberately simple label — the branch
+    followed in small steps, plough if it folds before eq. 33 fails — 2e-7 g below the root
+    the car spins, 2e-7 g above it ploughs (the label bisected to 1e-9 g that way: 0.1737852646,
+    the root 0.1737852601; with steps of 5e-5: 0.1737852603)."""
+    car, _ = build_car(Vehicle.from_spec(load_spec(SALOON)), None)
+    path = phys.Path(radius=45.8)
+    grid = np.array([0.17, 0.18])
+    limits = max_cornering(car, grid, path)
+    assert list(limits.why) == ["spin", "plough"]
+    root = switch_root(car, path, limits, grid, 1)
+    assert root is not None
+    summary = envelope_summary(car, 45.8)
+    assert summary.spin_to_plough_deceleration == root
+    kind = FOLD_PIN[int(limits.event[1])]
+    fold = limits.state.take(np.array([1]))
+    z = float(phys.coordinate(car, path, fold, np.array([kind]))[0][0]) - 0.003
+    label = partial(_branch_ploughs, car, path, z=z, X=fold.X.copy(), kind=kind, locked=fold.locked.copy())
+    assert not label(root - 2e-7)
+    assert label(root + 2e-7)

@@ -689,6 +689,171 @@ def _ten_percent(car: Car, path: Path, limits: Failure, grid, i: int, m_max: flo
 
 
 def _switch(car: Car, path: Path, limits: Failure, grid, j: int) -> float:
+    """Where the limit's label changes from spin (grid[j − 1]) to plough (grid[j]): the root of
+    its event (:func:`switch_root`) where the plough limit is a fold of the branch, else
+    bisection of the label (:func:`switch_by_labels`)."""
+    root = switch_root(car, path, limits, grid, j)
+    return root if root is not None else switch_by_labels(car, path, limits, grid, j)
+
+
+#: Plough limits that are a fold of the branch: the front's turn, a front wheel's lock.
+SWITCH_FOLDS = (3, 5, 6)
+#: The spin-to-plough root's tolerance in m (g), its rounds, and the difference step of the
+#: fold's curvature (rad, or slip).
+SWITCH_ROOT_TOLERANCE = 1e-9
+SWITCH_ROUNDS = 40
+FOLD_STEP = 1e-6
+#: Newton steps of a fold, its tolerance in the coordinate, and its largest step (rad, or slip).
+FOLD_NEWTON, FOLD_CLOSE, FOLD_CAP = 12, 1e-11, 0.01
+
+
+@dataclass
+class Fold:
+    """The fold of the branch at one deceleration (:func:`fold_of`): its coordinate ``z``, the
+    curvature d²n/dζ² there (g per unit of ζ squared, negative: n at its largest), the state."""
+
+    m: float
+    z: float
+    curvature: float
+    X: np.ndarray
+
+    @property
+    def event(self) -> float:
+        """The spin-to-plough event, 1/curvature² (module docstring): positive while the fold
+        exists, zero where the fold meets the coordinate's own turn."""
+        return 1.0 / self.curvature**2
+
+
+def fold_of(car: Car, path: Path, m: float, near: Fold, kind: int, locked) -> Fold | None:
+    """The fold of the branch through ``near``'s state at deceleration ``m`` (g): the state,
+    pinned at the coordinate ``kind`` (:data:`vdyn.physics.envelope.PIN_FRONT` or a front
+    wheel's slip), where dn/dζ = 0, by Newton's method on dn/dζ with its slope d²n/dζ² by
+    central differences (:data:`FOLD_STEP`), the wheels ``locked`` (4, 1) held; None where no
+    such fold with control up to it is found (eq. 33 and the rear's slope holding there, n at
+    its largest)."""
+    z, X = near.z, near.X
+    h = FOLD_STEP
+    free = np.full(3, kind - PIN_SLIP if kind >= PIN_SLIP else -1)
+    for _ in range(FOLD_NEWTON):
+        st = solve(
+            car,
+            path,
+            np.full(3, m),
+            np.zeros(3),
+            start=np.repeat(X, 3, axis=1),
+            kind=np.full(3, kind),
+            value=np.array([z - h, z, z + h]),
+            patterns=False,
+            free=free,
+            locked=np.repeat(locked, 3, axis=1),
+            axle_locks=False,
+        )
+        if not st.exists.all():
+            return None
+        slope = st.tangent[7]
+        curvature = float(slope[2] - slope[0]) / (2 * h)
+        if not curvature < 0:
+            return None
+        step = float(np.clip(-slope[1] / curvature, -FOLD_CAP, FOLD_CAP))
+        X = st.X[:, 1:2].copy()
+        if abs(step) <= FOLD_CLOSE:
+            with np.errstate(invalid="ignore"):
+                control = bool(st.margin[1] > 0 and st.slopes[1, 1] > 0)
+            return Fold(m=m, z=z, curvature=curvature, X=X) if control else None
+        z += step
+    return None
+
+
+def switch_root(car: Car, path: Path, limits: Failure, grid, j: int) -> float | None:
+    """The spin-to-plough change in (grid[j − 1], grid[j]) as the root of its event, or None
+    where the plough limit at grid[j] is not a fold of the branch (:data:`SWITCH_FOLDS`).
+
+    The event: on the plough side the branch followed from n = 0 ends at a fold, n at its
+    largest over the fold's coordinate ζ; on the spin side ζ itself turns back first and the
+    branch goes on in n to the spin limit. Between the two the curve crosses itself (a saddle of
+    the solution set in (ζ, n)): approaching it the fold sharpens, its curvature d²n/dζ² growing
+    as 1/√(m − m*), so that 1/curvature² (:attr:`Fold.event`) falls to zero at the change
+    about linearly. Its root is found from the plough side: secant predictions through the last
+    two folds, each next fold solved a quarter of the way from the prediction back to the
+    nearest fold (continued from it, :func:`fold_of`); a deceleration without a fold is on the
+    spin side and closes the bracket (then a midpoint); until the predictions agree to
+    :data:`SWITCH_ROOT_TOLERANCE`."""
+    a, b = float(grid[j - 1]), float(grid[j])
+    k = int(limits.event[j])
+    if k not in SWITCH_FOLDS:
+        return None
+    kind = FOLD_PIN[k]
+    state = limits.state.take(np.array([j]))
+    locked = state.locked.copy()
+    z0 = float(coordinate(car, path, state, np.array([kind]))[0][0])
+    first = fold_of(car, path, b, Fold(m=b, z=z0, curvature=-1.0, X=state.X.copy()), kind, locked)
+    if first is None or fold_of(car, path, a, first, kind, locked) is not None:
+        return None  # (a fold on the spin side too: the change is not this event's)
+    folds, lo, last = [first], a, None
+    for _ in range(SWITCH_ROUNDS):
+        near = folds[-1]
+        if near.m - lo <= SWITCH_ROOT_TOLERANCE:
+            return 0.5 * (lo + near.m) if lo > a else None
+        guess = _predicted_root(folds, lo)
+        if guess is None:
+            trial = 0.5 * (lo + near.m)
+        else:
+            if last is not None and abs(guess - last) <= SWITCH_ROOT_TOLERANCE:
+                return guess
+            last = guess
+            trial = guess + SWITCH_APPROACH * (near.m - guess)
+        found = fold_of(car, path, trial, near, kind, locked)
+        if found is None:
+            lo = trial
+        else:
+            folds.append(found)
+    return None
+
+
+#: Each next fold is solved this share of the way from the predicted root back to the nearest fold.
+SWITCH_APPROACH = 0.1
+
+
+def _predicted_root(folds: list[Fold], lo: float) -> float | None:
+    """The deceleration (g) where the folds' event would reach zero, between ``lo`` and the
+    nearest fold: a power law E = c·(m − m*)^p through the last three folds (E ∝ m − m* at a
+    generic saddle; p found with m*), else the secant through the last two; None where neither
+    falls inside."""
+    near = folds[-1].m
+    if len(folds) >= 3:
+        (m1, e1), (m2, e2), (m3, e3) = ((f.m, f.event) for f in folds[-3:])
+
+        def mismatch(r):
+            return np.log(e3 / e2) / np.log((m3 - r) / (m2 - r)) - np.log(e2 / e1) / np.log((m2 - r) / (m1 - r))
+
+        left, right = lo, near - 1e-15
+        with np.errstate(all="ignore"):
+            f_left, f_right = mismatch(left), mismatch(right)
+            if np.isfinite(f_left) and np.isfinite(f_right) and f_left * f_right < 0:
+                for _ in range(100):
+                    mid = 0.5 * (left + right)
+                    f_mid = mismatch(mid)
+                    if not np.isfinite(f_mid):
+                        break
+                    if f_mid * f_left > 0:
+                        left, f_left = mid, f_mid
+                    else:
+                        right = mid
+                    if right - left <= 1e-15:
+                        break
+                root = 0.5 * (left + right)
+                if lo < root < near:
+                    return root
+    if len(folds) >= 2:
+        f1, f2 = folds[-2], folds[-1]
+        if f1.event != f2.event:
+            root = f2.m - f2.event * (f2.m - f1.m) / (f2.event - f1.event)
+            if lo < root < near:
+                return root
+    return None
+
+
+def switch_by_labels(car: Car, path: Path, limits: Failure, grid, j: int) -> float:
     """Where the limit's label changes from spin (grid[j − 1]) to plough (grid[j]): bisection of
     the label, :data:`SWITCH_POINTS` decelerations a pass, :data:`SWITCH_PASSES` passes."""
     a, b = float(grid[j - 1]), float(grid[j])
