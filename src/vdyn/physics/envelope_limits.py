@@ -525,6 +525,32 @@ def max_cornering(car: Car, decels_g, path: Path, feasible: bool = True) -> Fail
     failure from n = 0 (module docstring). ``feasible`` False: the axles' saturation, where no
     state exists any more or an axle's slope along the solution falls to zero (eq. 33 not
     counted)."""
+    search, start = _cornering_search(car, decels_g, path, feasible)
+    return first_failure(car, path, search, start)
+
+
+def max_deceleration(car: Car, path: Path) -> tuple[float, str]:
+    """The largest deceleration (in g) with control (the state (m, 0) feasible), and how it is
+    lost: the first failure in m at n = 0 from the deceleration the rolling drag gives by
+    itself (no tyre carries a longitudinal force there)."""
+    search, start = _deceleration_search(car, path)
+    out = first_failure(car, path, search, start)
+    return float(out.limit[0]), str(out.why[0])
+
+
+def _deceleration_search(car: Car, path: Path) -> tuple[Search, States]:
+    """:func:`max_deceleration`'s search and its start."""
+    m0 = car.rolling if car.drive else 0.0
+    top = 1.5 * friction_top(car) * downforce_factor(car, path) + m0 + 0.05
+    start = solve(car, path, np.array([m0]), np.zeros(1), along_m=np.ones(1, dtype=bool))
+    search = Search(
+        m=np.array([m0]), n=np.zeros(1), along_m=np.ones(1, dtype=bool), top=np.array([top]), feasible=np.ones(1, bool)
+    )
+    return search, start
+
+
+def _cornering_search(car: Car, decels_g, path: Path, feasible: bool = True) -> tuple[Search, States]:
+    """:func:`max_cornering`'s search and its start."""
     m = np.asarray(decels_g, dtype=float).ravel()
     top = 1.3 * friction_top(car) * downforce_factor(car, path)
     # (a start that needs both wheels of an axle locked has no control: left unsolved, not solved)
@@ -536,21 +562,38 @@ def max_cornering(car: Car, decels_g, path: Path, feasible: bool = True) -> Fail
         top=np.full(m.size, top),
         feasible=np.full(m.size, feasible),
     )
-    return first_failure(car, path, search, start)
+    return search, start
 
 
-def max_deceleration(car: Car, path: Path) -> tuple[float, str]:
-    """The largest deceleration (in g) with control (the state (m, 0) feasible), and how it is
-    lost: the first failure in m at n = 0 from the deceleration the rolling drag gives by
-    itself (no tyre carries a longitudinal force there)."""
-    m0 = car.rolling if car.drive else 0.0
-    top = 1.5 * friction_top(car) * downforce_factor(car, path) + m0 + 0.05
-    start = solve(car, path, np.array([m0]), np.zeros(1), along_m=np.ones(1, dtype=bool))
-    search = Search(
-        m=np.array([m0]), n=np.zeros(1), along_m=np.ones(1, dtype=bool), top=np.array([top]), feasible=np.ones(1, bool)
+def deceleration_and_cornering(car: Car, path: Path, decels_g) -> tuple[float, Failure]:
+    """:func:`max_deceleration` (the largest deceleration, g) and :func:`max_cornering` at
+    ``decels_g`` (g) in one vectorised search: every entry's search is its own (the same
+    states, steps and result as alone), their rounds shared."""
+    one, start_one = _deceleration_search(car, path)
+    grid, start_grid = _cornering_search(car, decels_g, path)
+    span = np.concatenate([one.top - start_one.parameter, grid.top - start_grid.parameter])
+    both = Search(
+        m=np.concatenate([one.m, grid.m]),
+        n=np.concatenate([one.n, grid.n]),
+        along_m=np.concatenate([one.along_m, grid.along_m]),
+        top=np.concatenate([one.top, grid.top]),
+        feasible=np.concatenate([one.feasible, grid.feasible]),
+        span=span,
     )
-    out = first_failure(car, path, search, start)
-    return float(out.limit[0]), str(out.why[0])
+    out = first_failure(car, path, both, States.join([start_one, start_grid]))
+    return float(out.limit[0]), _take_failure(out, np.arange(1, out.limit.size))
+
+
+def _take_failure(f: Failure, pick) -> Failure:
+    """The entries ``pick`` (an index array) of ``f``."""
+    return Failure(
+        limit=f.limit[pick],
+        why=f.why[pick],
+        event=f.event[pick],
+        state=f.state.take(pick),
+        started=f.started[pick],
+        trail=[f.trail[i] for i in pick],
+    )
 
 
 def state_at(car: Car, path: Path, failure: Failure, entry: int, level: float, along_m: bool = False, m=None):
@@ -621,7 +664,12 @@ def envelope_summary(car: Car, radius: float, rows=None) -> EnvelopeSummary:
     and its share of the largest, and where the limit changes from spin to plough. ``rows``:
     the :func:`max_cornering` of the first grid points (reused where they are the grid's)."""
     path = Path(radius=radius)
-    m_max, _ = max_deceleration(car, path)
+    if rows is None:  # the largest deceleration and the grid's limits searched together
+        search, _ = _deceleration_search(car, path)
+        m_max, wide = deceleration_and_cornering(car, path, summary_grid(float(search.top[0])))
+        rows = (summary_grid(float(search.top[0])), wide)
+    else:
+        m_max, _ = max_deceleration(car, path)
     grid = summary_grid(m_max)
     have, known = 0, None
     if rows is not None:  # the rows that are the grid's first points
