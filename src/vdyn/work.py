@@ -146,8 +146,10 @@ COSTS: dict[str, Cost] = {
     "combined-braking-envelope": Cost(
         50.7,
         0.979,
-        summary=458,
-        summary_point=0.822,
+        # the summary re-measured after spin-to-plough became a root (calibrate.py --only
+        # combined-braking-envelope --runs 3, load average 6-13: 458 + 0.822/point before)
+        summary=266,
+        summary_point=0,
         sweep=159,
         beyond=0.596,
         first=100,

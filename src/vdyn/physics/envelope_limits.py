@@ -33,8 +33,20 @@ The summary's crossings are roots too: the largest deceleration the first failur
 n = 0 (from the deceleration at which the drags alone decelerate the car, where no tyre
 carries a longitudinal force); the deceleration at a 10 % loss the first failure in m of
 the states at n = 0.9·n0 (the envelope crosses 0.9·n0 where the state at that level reaches
-its event), bracketed by a fixed 0.01 g grid of limits; the change from spin to plough by
-bisection of the limit's label between two grid points.
+its event), bracketed by a fixed 0.01 g grid of limits (searched together with the largest
+deceleration). The change from spin to plough, between the grid points where the label
+changes, is a saddle of the solution set where the plough limit is a fold of the branch (the
+front's turn or a front wheel's lock): on the plough side the branch followed from n = 0
+folds (n at its largest over the fold's coordinate ζ), on the spin side it passes on to the
+spin limit; at the change the two meet in a crossing of the curve, where the fold's curvature
+d²n/dζ² grows without bound (as 1/√(m − m*) at a generic saddle). Its event is
+1/curvature², positive on the plough side and zero at the change, about linear in m; its
+root is found from the plough side (:func:`switch_root`: each fold solved by Newton's method
+in ζ, the root predicted by a power law through the last three folds, to 1e-9 g). Where the
+plough limit is no fold, or the spin side has a fold too (the margin failing before a fold
+that exists on both sides), the change is bisected on the limit's label as before
+(:func:`switch_by_labels`, to 2.4e-6 g; the labels of that search flicker within about 1e-4 g
+of a saddle).
 """
 
 from __future__ import annotations
@@ -777,8 +789,8 @@ def fold_of(car: Car, path: Path, m: float, near: Fold, kind: int, locked) -> Fo
     pinned at the coordinate ``kind`` (:data:`vdyn.physics.envelope.PIN_FRONT` or a front
     wheel's slip), where dn/dζ = 0, by Newton's method on dn/dζ with its slope d²n/dζ² by
     central differences (:data:`FOLD_STEP`), the wheels ``locked`` (4, 1) held; None where no
-    such fold with control up to it is found (eq. 33 and the rear's slope holding there, n at
-    its largest)."""
+    such fold is found (the state existing at every step, n at its largest) with eq. 33 and the
+    rear's slope holding at it."""
     z, X = near.z, near.X
     h = FOLD_STEP
     free = np.full(3, kind - PIN_SLIP if kind >= PIN_SLIP else -1)
@@ -821,11 +833,13 @@ def switch_root(car: Car, path: Path, limits: Failure, grid, j: int) -> float | 
     branch goes on in n to the spin limit. Between the two the curve crosses itself (a saddle of
     the solution set in (ζ, n)): approaching it the fold sharpens, its curvature d²n/dζ² growing
     as 1/√(m − m*), so that 1/curvature² (:attr:`Fold.event`) falls to zero at the change
-    about linearly. Its root is found from the plough side: secant predictions through the last
-    two folds, each next fold solved a quarter of the way from the prediction back to the
-    nearest fold (continued from it, :func:`fold_of`); a deceleration without a fold is on the
-    spin side and closes the bracket (then a midpoint); until the predictions agree to
-    :data:`SWITCH_ROOT_TOLERANCE`."""
+    about linearly. Its root is found from the plough side: predictions through the last folds
+    (:func:`_predicted_root`), each next fold solved :data:`SWITCH_APPROACH` of the way from
+    the prediction back to the nearest fold (continued from it, :func:`fold_of`); a
+    deceleration without a fold is on the spin side and bounds the root from below (a
+    midpoint where no prediction falls inside); until two predictions agree to
+    :data:`SWITCH_ROOT_TOLERANCE`. None, too, where the spin side has a fold of its own or the
+    bracket closes without one seen (the change is then not this event's)."""
     a, b = float(grid[j - 1]), float(grid[j])
     k = int(limits.event[j])
     if k not in SWITCH_FOLDS:
