@@ -101,7 +101,7 @@ import numpy as np
 from vdyn import G0
 from vdyn.physics.tires import Tire
 from vdyn.physics.tires.base import INNER_SIDE, OUTER_SIDE
-from vdyn.physics.tires.wheel import Wheel, partials, peak_braking, wheel_of, wheel_sets
+from vdyn.physics.tires.wheel import Wheel, float_arrays, partials, peak_braking, wheel_of, wheel_sets
 
 #: Wheels in the order of every per-wheel array: front outer, front inner, rear outer, rear inner.
 WHEELS = ("front_outer", "front_inner", "rear_outer", "rear_inner")
@@ -224,15 +224,28 @@ def wheel_loads(car: Car, ax_decel, ay, speed_squared=0.0):
     acceleration ``ay`` (m/s²): eqs 27–30 with the spec's lateral transfer; a lifting wheel
     hands its load to the other. The axles' aerodynamic lift at ``speed_squared`` (m²/s²,
     :attr:`Car.lift`; negative lift is downforce) is taken off each axle's wheels equally."""
-    ax_decel, ay = np.broadcast_arrays(np.asarray(ax_decel, dtype=float), np.asarray(ay, dtype=float))
+    return tuple(_wheel_loads(car, *float_arrays(ax_decel, ay), speed_squared))
+
+
+def _wheel_loads(car: Car, ax_decel, ay, speed_squared):
+    """:func:`wheel_loads` (4, …) of float arrays of one shape."""
     h = car.cg_height or 0.0
     long = car.weight * h / car.wheelbase * ax_decel / G0 / 2
     rate_f, rate_r = car.transfer_rates
-    front = car.front_static / 2 + long - car.lift[0] * speed_squared / 2
-    rear = car.rear_static / 2 - long - car.lift[1] * speed_squared / 2
+    if car.lift[0] or car.lift[1]:
+        front = car.front_static / 2 + long - car.lift[0] * speed_squared / 2
+        rear = car.rear_static / 2 - long - car.lift[1] * speed_squared / 2
+    else:  # (x − 0·V²/2 is x)
+        front = car.front_static / 2 + long
+        rear = car.rear_static / 2 - long
     dff = np.minimum(rate_f * ay, np.maximum(front, 0.0))
     dfr = np.minimum(rate_r * ay, np.maximum(rear, 0.0))
-    return front + dff, front - dff, rear + dfr, rear - dfr
+    out = np.empty((4,) + np.shape(front))
+    np.add(front, dff, out=out[0])
+    np.subtract(front, dff, out=out[1])
+    np.add(rear, dfr, out=out[2])
+    np.subtract(rear, dfr, out=out[3])
+    return out
 
 
 # ---- the equations ---------------------------------------------------------------------
@@ -243,25 +256,33 @@ def _chain(car: Car, path: Path, m, n, delta, beta, brake):
     the level n (arrays that broadcast): per-wheel slip angles, loads and demands (4, …), the
     drags, and the right-hand sides of eqs 42–44."""
     W, a, b = car.weight, car.a, car.b
-    m, n, delta, beta, brake = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (m, n, delta, beta, brake)))
+    m, n, delta, beta, brake = float_arrays(m, n, delta, beta, brake)
     c = path.curvature(n)
+    v2 = path.speed_squared(n)
     cb, sb, cd, sd = np.cos(beta), np.sin(beta), np.cos(delta), np.sin(delta)
     ax, ay = G0 * (m * cb - n * sb), G0 * (n * cb + m * sb)
-    loads = np.stack(wheel_loads(car, ax, ay, path.speed_squared(n)))
+    loads = _wheel_loads(car, ax, ay, v2)
     roll = car.roll_gradient * ay
     shift_f = car.roll_steer[0] * roll + car.compliance[0] * car.front_static * ay / G0
     shift_r = car.roll_steer[1] * roll + car.compliance[1] * car.rear_static * ay / G0
     eff_f, eff_r = delta + beta - a * c, beta + b * c
-    alpha = np.stack([eff_f - shift_f, eff_f - shift_f, eff_r - shift_r, eff_r - shift_r])
+    alpha = np.empty((4,) + n.shape)
+    np.subtract(eff_f, shift_f, out=alpha[0])
+    alpha[1] = alpha[0]
+    np.subtract(eff_r, shift_r, out=alpha[2])
+    alpha[3] = alpha[2]
     thrust_f = 2 * car.front.camber_stiffness * car.camber_per_roll[0] * roll
     thrust_r = 2 * car.rear.camber_stiffness * car.camber_per_roll[1] * roll
     if car.drive:
         d_front, d_rear = car.rolling * (loads[0] + loads[1]), car.rolling * (loads[2] + loads[3])
-        d_air = car.aero * path.speed_squared(n)
+        d_air = car.aero * v2
         brakes = (brake > 0) & (m > 0) & (car.front_share is not None)
         share = np.where(brakes, car.front_share if car.front_share is not None else 0.0, car.drive_front_share)
-        half_f, half_r = share * brake / 2, (1 - share) * brake / 2
-        demand = np.stack([half_f, half_f, half_r, half_r])
+        demand = np.empty((4,) + n.shape)
+        np.divide(share * brake, 2, out=demand[0])
+        demand[1] = demand[0]
+        np.divide((1 - share) * brake, 2, out=demand[2])
+        demand[3] = demand[2]
     else:
         d_front = d_rear = d_air = np.zeros(n.shape)
         demand = np.zeros((4,) + n.shape)
@@ -284,7 +305,7 @@ def _chain(car: Car, path: Path, m, n, delta, beta, brake):
         "cb": cb,
         "sb": sb,
         "brake": brake,
-        "speed_squared": path.speed_squared(n),
+        "speed_squared": v2,
         "m": m,
     }
 

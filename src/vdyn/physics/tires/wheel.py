@@ -51,6 +51,15 @@ SLIP_STEPS = 40
 FORCE_TOLERANCE = 1e-12
 
 
+def float_arrays(*values):
+    """``values`` as float arrays of one shape (:func:`numpy.broadcast_arrays`), the arrays
+    themselves where they already are (the solvers call this on every evaluation)."""
+    first = values[0]
+    if all(type(v) is np.ndarray and v.dtype == np.float64 and v.shape == first.shape for v in values):
+        return values
+    return np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in values))
+
+
 class Wheel:
     """One tyre mounted on one side (:meth:`Tire.on_side`), as the solvers evaluate it."""
 
@@ -66,7 +75,7 @@ class Wheel:
     def forces(self, s, alpha, fz):
         """(b, F_y) (N): braking force −F_x and side force at braking slip ``s`` (-), slip
         angle ``alpha`` (rad) and load ``fz`` (N), arrays that broadcast (module docstring)."""
-        s, alpha, fz = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (s, alpha, fz)))
+        s, alpha, fz = float_arrays(s, alpha, fz)
         if self.tir:
             return self._tir_forces(s, alpha, fz)
         tire = self.tire
@@ -149,25 +158,29 @@ def partials(wheel: Wheel, s, alpha, fz):
     and in α the combination 2·D(h/2) − D(h) of central differences D (h = :data:`STEP_ANGLE`),
     which cancels the O(h) error of the |α|·α terms of the brush and Burckhardt curves at α = 0
     (and keeps smooth curves at O(h²))."""
-    s, alpha, fz = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (s, alpha, fz)))
+    s, alpha, fz = float_arrays(s, alpha, fz)
     hs = STEP_SLIP
     end = wheel.slip_end if np.ndim(wheel.slip_end) == 0 else np.reshape(wheel.slip_end, (-1,) + (1,) * (s.ndim - 1))
     s_up = np.minimum(s + hs, end)
     s_dn = s - hs  # through s = 0 too: the forces are smooth in s there (b odd, F_y even)
     hf = STEP_LOAD * np.maximum(fz, 1.0)
     ha = STEP_ANGLE
-    stack_s = np.stack([s, s_up, s_dn, s, s, s, s, s, s], axis=-1)
-    stack_a = np.stack(
-        [alpha, alpha, alpha, alpha + ha, alpha - ha, alpha + ha / 2, alpha - ha / 2, alpha, alpha], axis=-1
-    )
-    stack_f = np.stack([fz, fz, fz, fz, fz, fz, fz, fz + hf, np.maximum(fz - hf, 0.0)], axis=-1)
-    b, y = wheel.forces(stack_s, stack_a, stack_f)  # the stencil last: a set's wheels stay first
-    b, y = np.moveaxis(b, -1, 0), np.moveaxis(y, -1, 0)
+    f_up, f_dn = fz + hf, np.maximum(fz - hf, 0.0)
+    # the nine points along a first axis, viewed with it last: a set's wheels stay first
+    last = (*range(1, s.ndim + 1), 0)
+    stack_s = np.array([s, s_up, s_dn, s, s, s, s, s, s]).transpose(last)
+    stack_a = np.array(
+        [alpha, alpha, alpha, alpha + ha, alpha - ha, alpha + ha / 2, alpha - ha / 2, alpha, alpha]
+    ).transpose(last)
+    stack_f = np.array([fz, fz, fz, fz, fz, fz, fz, f_up, f_dn]).transpose(last)
+    b, y = wheel.forces(stack_s, stack_a, stack_f)
+    first = (s.ndim, *range(s.ndim))
+    b, y = b.transpose(first), y.transpose(first)
     ds = s_up - s_dn
     with np.errstate(divide="ignore", invalid="ignore"):
         d_s = ((b[1] - b[2]) / ds, (y[1] - y[2]) / ds)
         d_a = tuple(2 * (v[5] - v[6]) / ha - (v[3] - v[4]) / (2 * ha) for v in (b, y))
-        df = stack_f[..., 7] - stack_f[..., 8]
+        df = f_up - f_dn
         d_f = ((b[7] - b[8]) / df, (y[7] - y[8]) / df)
     return b[0], y[0], d_s, d_a, d_f
 
@@ -309,7 +322,7 @@ class WheelSet:
         """(b, F_y) of the wheels (leading axis) at s, α (rad), F_z (N): :meth:`Wheel.forces`."""
         if not self.tir:
             return self.wheels[0].forces(s, alpha, fz)
-        s, alpha, fz = np.broadcast_arrays(*(np.asarray(x, dtype=float) for x in (s, alpha, fz)))
+        s, alpha, fz = float_arrays(s, alpha, fz)
         tire = self.wheels[0].tire
         p = tire.tir
         sign = self._shaped(self.signs, s)
