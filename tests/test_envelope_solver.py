@@ -100,17 +100,17 @@ def test_interior_states_solve_the_equations_with_the_tyres_own_forces(car):
 def test_the_jacobian_is_the_derivative_of_the_residuals(car):
     st = phys.solve(car, PATH, np.array([0.0, 0.1, 0.2]), np.array([0.2, 0.15, 0.1]))
     X = st.X.copy()
-    _, jac, extras = phys._linearised(car, PATH, st.m, X, st.locked)
+    _, jac, extras = phys.residuals_and_jacobian(car, PATH, st.m, X, st.locked)
     for k in range(8):
         h = 1e-6 * (car.weight if k == 2 else 1.0)
         up, down = X.copy(), X.copy()
         up[k] += h
         down[k] -= h
-        r_up = phys._linearised(car, PATH, st.m, up, st.locked)[0]
-        r_down = phys._linearised(car, PATH, st.m, down, st.locked)[0]
+        r_up = phys.residuals_and_jacobian(car, PATH, st.m, up, st.locked)[0]
+        r_down = phys.residuals_and_jacobian(car, PATH, st.m, down, st.locked)[0]
         np.testing.assert_allclose(jac[:, :, k], ((r_up - r_down) / (2 * h)).T, rtol=1e-5, atol=1e-9)
-    m_up = phys._linearised(car, PATH, st.m + 1e-6, X, st.locked)[0]
-    m_down = phys._linearised(car, PATH, st.m - 1e-6, X, st.locked)[0]
+    m_up = phys.residuals_and_jacobian(car, PATH, st.m + 1e-6, X, st.locked)[0]
+    m_down = phys.residuals_and_jacobian(car, PATH, st.m - 1e-6, X, st.locked)[0]
     np.testing.assert_allclose(extras["r_m"], (m_up - m_down) / 2e-6, rtol=1e-5, atol=1e-9)
 
 

@@ -322,25 +322,6 @@ def _axles(ch, b, y):
     return b[0] + b[1], b[2] + b[3], y[0] + y[1] - ch["thrust_f"], y[2] + y[3] - ch["thrust_r"]
 
 
-def _residuals(car: Car, ch, b, y, s, locked):
-    """Eqs 42, 43, 44 and each wheel's longitudinal equation (…, 7), per unit of the weight
-    (eq. 44 per unit of W·L); a locked wheel's equation holds its (unused) slip at 0. Without
-    longitudinal forces (``car.drive`` False) eq. 42 is B = 0."""
-    W, a, bb, L = car.weight, car.a, car.b, car.wheelbase
-    bf, br, sf, sr = _axles(ch, _longitudinal(ch, b, locked), y)
-    cd, sd = ch["cd"], ch["sd"]
-    front = bf + ch["d_front"]
-    if car.drive:
-        r42 = (front * cd + sf * sd + br + ch["d_rear"] + ch["d_air"] * ch["cb"] - ch["x_force"]) / W
-    else:
-        r42 = ch["brake"] / W
-    r43 = (sf * cd + sr - front * sd - ch["y_force"] + ch["d_air"] * ch["sb"]) / W
-    r44 = (bb * sr - a * sf * cd + a * front * sd - ch["yaw"]) / (W * L)
-    quarter = W / 4
-    wheels = np.where(locked, s, (b - np.abs(ch["demand"])) / quarter)
-    return np.concatenate([np.stack([r42, r43, r44]), wheels], axis=0)
-
-
 def _wheel_forces(car: Car, s, alpha, fz, locked, derivatives: bool):
     """The wheels' (b, F_y) (4, …) at slips ``s``, slip angles and loads, locked wheels sliding;
     with ``derivatives``, also their partials [∂/∂s, ∂/∂α, ∂/∂F_z], each a pair [of b, of F_y]."""
@@ -381,7 +362,8 @@ def _sliding_partials(wheel, alpha, fz):
         np.stack([alpha, alpha + h, alpha - h, alpha, alpha], axis=-1),
         np.stack([fz, fz, fz, fz + hf, fz - hf], axis=-1),
     )
-    b, y = np.moveaxis(b, -1, 0), np.moveaxis(y, -1, 0)
+    first = (alpha.ndim, *range(alpha.ndim))
+    b, y = b.transpose(first), y.transpose(first)
     zero = np.zeros(alpha.shape)
     return (
         b[0],
@@ -402,13 +384,37 @@ PIN_LEVEL, PIN_FRONT, PIN_REAR = 0, 1, 2
 PIN_SLIP = 3  # + the wheel (0 … 3)
 
 
-def _linearised(car: Car, path: Path, m, X, locked):
-    """The residuals R (7, N) of the states X = (δ, β, B, s_0 … s_3, n) (8, N), their Jacobian
-    (N, 7, 8) and ∂R/∂m (7, N), by the chain rule: the kinematics, loads and demands
-    differentiated by hand (:func:`_chain`'s formulas), the wheels' forces by their partials
-    (:func:`vdyn.physics.tires.wheel.partials`: central differences of the exact tyre
-    functions). Also the axle outputs (S_F, S_R, α_F, α_R effective), their gradient
-    (4, 8, N) and ∂/∂m (4, N), and the state's chain and wheel forces (``extras``)."""
+def residuals_and_jacobian(car: Car, path: Path, m, X, locked):
+    """The residuals of eqs 42–44 and of the wheels' longitudinal equations at the states X, and
+    their Jacobian, by the chain rule: the kinematics, loads and demands differentiated by hand
+    (:func:`_chain`'s formulas), the wheels' forces by their partials
+    (:func:`vdyn.physics.tires.wheel.partials`: central differences of the exact tyre functions).
+
+    Parameters
+    ----------
+    car : Car
+        The car (SI).
+    path : Path
+        The turn: its radius (m) or speed (m/s).
+    m : ndarray, shape (N,)
+        Decelerations (in g).
+    X : ndarray, shape (8, N)
+        The states (δ, β in rad, B in N, the braking slips s_0 … s_3, the level n in g).
+    locked : ndarray of bool, shape (4, N)
+        The locked wheels (:data:`WHEELS`).
+
+    Returns
+    -------
+    R : ndarray, shape (7, N)
+        Eqs 42, 43 per unit of the weight W, eq. 44 per unit of W·L, then each wheel's
+        (b(s, α, F_z) − |demand|)/(W/4), or its slip where it is locked or has no demand
+        (the equations of :func:`solve`, module docstring).
+    J : ndarray, shape (N, 7, 8)
+        ∂R/∂X.
+    extras : dict
+        ``r_m`` ∂R/∂m (7, N), the state's chain (:func:`_chain`), wheel forces ``b``, ``y``
+        (N), braking slopes ``b_s`` (N) and the ``pieces`` of the slopes along the solution
+        (:func:`_axle_slopes`)."""
     W, a, bb, L = car.weight, car.a, car.b, car.wheelbase
     delta, beta, brake, n = X[0], X[1], X[2], X[7]
     s = X[3:7]
@@ -418,8 +424,8 @@ def _linearised(car: Car, path: Path, m, X, locked):
     b0, y0, (ds, da, df) = _wheel_forces(car, s, ch["alpha"], ch["fz"], locked, derivatives=True)
     # d/d(β, n, m) of the body accelerations, loads, slip angles (the chain: δ enters only α_F, cos δ, sin δ)
     ax, ay = ch["x_force"] * (G0 / W), ch["y_force"] * (G0 / W)
-    d_ax = np.stack([-ay, -G0 * sb, G0 * cb])  # ∂a_x/∂(β, n, m)
-    d_ay = np.stack([ax, G0 * cb, G0 * sb])
+    d_ax = np.array([-ay, -G0 * sb, G0 * cb])  # ∂a_x/∂(β, n, m)
+    d_ay = np.array([ax, G0 * cb, G0 * sb])
     h = car.cg_height or 0.0
     k_long = W * h / L / G0 / 2
     rate_f, rate_r = car.transfer_rates
@@ -435,15 +441,15 @@ def _linearised(car: Car, path: Path, m, X, locked):
         d_rear[1] -= car.lift[1] * v2_per_n / 2
     d_tf = np.where(lift_f, d_front, rate_f * d_ay)
     d_tr = np.where(lift_r, d_rear, rate_r * d_ay)
-    d_fz = np.stack([d_front + d_tf, d_front - d_tf, d_rear + d_tr, d_rear - d_tr])  # (4, 3, N)
+    d_fz = np.array([d_front + d_tf, d_front - d_tf, d_rear + d_tr, d_rear - d_tr])  # (4, 3, N)
     c_n = np.zeros(size) if path.speed is None else np.full(size, G0 / path.speed**2)
     gain_f = car.roll_steer[0] * car.roll_gradient + car.compliance[0] * car.front_static / G0
     gain_r = car.roll_steer[1] * car.roll_gradient + car.compliance[1] * car.rear_static / G0
-    d_eff_f = np.stack([np.ones(size), -a * c_n, np.zeros(size)])  # ∂α_F,eff/∂(β, n, m)
-    d_eff_r = np.stack([np.ones(size), bb * c_n, np.zeros(size)])
+    d_eff_f = np.array([np.ones(size), -a * c_n, np.zeros(size)])  # ∂α_F,eff/∂(β, n, m)
+    d_eff_r = np.array([np.ones(size), bb * c_n, np.zeros(size)])
     d_af = d_eff_f - gain_f * d_ay  # ∂α_F/∂(β, n, m); ∂α_F/∂δ = 1
     d_ar = d_eff_r - gain_r * d_ay
-    d_alpha = np.stack([d_af, d_af, d_ar, d_ar])  # (4, 3, N)
+    d_alpha = np.array([d_af, d_af, d_ar, d_ar])  # (4, 3, N)
     d_thrust_f = 2 * car.front.camber_stiffness * car.camber_per_roll[0] * car.roll_gradient * d_ay
     d_thrust_r = 2 * car.rear.camber_stiffness * car.camber_per_roll[1] * car.roll_gradient * d_ay
     # the demands: ∂/∂B of each wheel's signed demand (the brakes' or the driveline's split)
@@ -452,11 +458,11 @@ def _linearised(car: Car, path: Path, m, X, locked):
     if car.drive:
         brakes = (brake > 0) & (m > 0) & (car.front_share is not None)
         share = np.where(brakes, car.front_share if car.front_share is not None else 0.0, car.drive_front_share)
-        dd_b = np.where(brake != 0, dd_b, np.stack([share, share, 1 - share, 1 - share]) / 2)
+        dd_b = np.where(brake != 0, dd_b, np.array([share, share, 1 - share, 1 - share]) / 2)
         d_drag_f = 2 * car.rolling * d_front
         d_drag_r = 2 * car.rolling * d_rear
         v2_n = np.zeros(size) if path.radius is None else np.full(size, G0 * path.radius)
-        d_air = np.stack([np.zeros(size), car.aero * v2_n, np.zeros(size)])
+        d_air = np.array([np.zeros(size), car.aero * v2_n, np.zeros(size)])
     else:
         dd_b = np.zeros((4, size))
         d_drag_f = d_drag_r = d_air = np.zeros((3, size))
@@ -480,11 +486,11 @@ def _linearised(car: Car, path: Path, m, X, locked):
     sr_z = y_z[2] + y_z[3] - d_thrust_r
     fl_d, fl_z, fl_b = brk_d[0] + brk_d[1], brk_z[0] + brk_z[1] + d_drag_f, brk_b[0] + brk_b[1]
     rl_z, rl_b = brk_z[2] + brk_z[3] + d_drag_r, brk_b[2] + brk_b[3]
-    x_z = np.stack([-ch["y_force"], -W * sb, W * cb])
-    y_zf = np.stack([ch["x_force"], W * cb, W * sb])
+    x_z = np.array([-ch["y_force"], -W * sb, W * cb])
+    y_zf = np.array([ch["x_force"], W * cb, W * sb])
     c = path.curvature(n)
     inertia = car.yaw_inertia or 0.0
-    yaw_z = np.stack([np.zeros(size), inertia * m * G0 * c_n, inertia * G0 * c])
+    yaw_z = np.array([np.zeros(size), inertia * m * G0 * c_n, inertia * G0 * c])
     d_air_v = ch["d_air"]
     zcols = [1, 7, 8]  # β, n, m
     # eq. 42: F·cos δ + S_F·sin δ + G + D_A·cos β − X,  F = B_F + D_F, G = B_R + D_R
@@ -527,7 +533,7 @@ def _linearised(car: Car, path: Path, m, X, locked):
     grad[3:, 2] = np.where(roll, -sign * dd_b, 0.0) / quarter
     grad[WHEEL_ROWS, WHEEL_ROWS] = np.where(roll, ds[0] / quarter, 1.0)
     scale = np.array([W, W, W * L, 1.0, 1.0, 1.0, 1.0])[:, None]
-    r = np.concatenate([np.stack([r42, r43, r44]), rw]) / scale
+    r = np.concatenate([np.array([r42, r43, r44]), rw]) / scale
     grad[:3] /= scale[:3, :, None]
     pieces = {
         "da": da,
@@ -545,11 +551,11 @@ def _linearised(car: Car, path: Path, m, X, locked):
         "gains": (gain_f, gain_r),
     }
     extras = {"chain": ch, "b": b0, "y": y0, "b_s": ds[0], "r_m": grad[:, 8], "pieces": pieces}
-    return r, np.moveaxis(grad[:, :8], 2, 0), extras
+    return r, grad[:, :8].transpose(2, 0, 1), extras
 
 
 def _put_pieces(into, where, source, pick) -> None:
-    """In place: the slope pieces (:func:`_linearised`) of the states ``where`` from ``source``'s
+    """In place: the slope pieces (:func:`residuals_and_jacobian`) of the states ``where`` from ``source``'s
     ``pick`` (nested tuples of arrays, states last)."""
 
     def put(a, b):
@@ -623,8 +629,27 @@ def _axle_slopes(car: Car, ch, locked, p):
     return out
 
 
-def _residual(car: Car, path: Path, m, X, locked):
-    """The residuals of :func:`_linearised` alone (7, N): no partials (the line search's)."""
+def residuals(car: Car, path: Path, m, X, locked):
+    """The residuals of :func:`residuals_and_jacobian` alone, without partials (a line search's).
+
+    Parameters
+    ----------
+    car : Car
+        The car (SI).
+    path : Path
+        The turn: its radius (m) or speed (m/s).
+    m : ndarray, shape (N,)
+        Decelerations (in g).
+    X : ndarray, shape (8, N)
+        The states (δ, β in rad, B in N, the braking slips s_0 … s_3, the level n in g).
+    locked : ndarray of bool, shape (4, N)
+        The locked wheels (:data:`WHEELS`).
+
+    Returns
+    -------
+    ndarray, shape (7, N)
+        Eqs 42–44 and the wheels' equations as :func:`residuals_and_jacobian`'s R (eqs 42, 43
+        per unit of the weight, eq. 44 per unit of W·L, the wheels' per unit of W/4)."""
     W, a, bb, L = car.weight, car.a, car.b, car.wheelbase
     s = X[3:7]
     ch = _chain(car, path, m, X[7], X[0], X[1], X[2])
@@ -642,7 +667,7 @@ def _residual(car: Car, path: Path, m, X, locked):
     r44 = (bb * sr - a * sf * cd + a * front_l * sd - ch["yaw"]) / (W * L)
     held = locked | (ch["demand"] == 0)
     rw = np.where(held, s, (b0 - np.abs(ch["demand"])) / (W / 4))
-    return np.concatenate([np.stack([r42, r43, r44]), rw])
+    return np.concatenate([np.array([r42, r43, r44]), rw])
 
 
 def _pin_gradient(car: Car, path: Path, kind, along_m):
@@ -905,7 +930,7 @@ def _newton(car: Car, path: Path, other, X, locked, kind, value, along_m):
 
     def evaluate(idx, Xi):
         mm, nn, Xn = split(idx, Xi)
-        r, jac7, ex = _linearised(car, path, mm, Xn, locked[:, idx])
+        r, jac7, ex = residuals_and_jacobian(car, path, mm, Xn, locked[:, idx])
         am = along_m[idx]
         if am.any():
             jac7[am, :, 7] = ex["r_m"][:, am].T
@@ -918,7 +943,7 @@ def _newton(car: Car, path: Path, other, X, locked, kind, value, along_m):
 
     def residual_norm(idx, Xi):
         mm, _, Xn = split(idx, Xi)
-        r = _residual(car, path, mm, Xn, locked[:, idx])
+        r = residuals(car, path, mm, Xn, locked[:, idx])
         p = _pin_value(car, path, Xi, kind[idx], along_m[idx]) - value[idx]
         return np.maximum(np.max(np.abs(r), axis=0), np.abs(p))
 

@@ -6,7 +6,7 @@ left out) and of the g-g-V boundary (m and n given).
 A state is X = (δ, β, B, s_0 … s_3, n) (8, N) as in :func:`vdyn.physics.envelope.solve` (β
 the paper's sign, B the brake level, s the braking slips, n the cornering level in g) at a
 path deceleration m (in g); the residuals and their Jacobian are the envelope's own
-(:func:`vdyn.physics.envelope._linearised`, exact partials by the chain rule). Every wheel
+(:func:`vdyn.physics.envelope.residuals_and_jacobian`, exact partials by the chain rule). Every wheel
 rolls (none is locked): a state whose wheel cannot carry its longitudinal force is not
 solved."""
 
@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from vdyn.physics.envelope import Car, Path, _linearised, _residual, _solve_linear
+from vdyn.physics.envelope import Car, Path, _solve_linear, residuals, residuals_and_jacobian
 
 #: Tolerance on the residuals (per unit of the weight; eq. 44 per unit of W·L).
 TOLERANCE = 1e-11
@@ -39,7 +39,7 @@ def newton(car: Car, speeds, m, X, free, rows, iterations: int = 40, halvings: i
     ends = np.array([w.slip_end for w in car.wheels])[:, None]
     floor = np.array([-0.05 if w.tir else 0.0 for w in car.wheels])[:, None]
     locked = np.zeros((4, size), dtype=bool)
-    r, jac, ex = _linearised(car, Path(speed=speeds), m, X, locked)
+    r, jac, ex = residuals_and_jacobian(car, Path(speed=speeds), m, X, locked)
     slope = ex["b_s"]
     norm = np.max(np.abs(r[rows]), axis=0)
     live = np.isfinite(norm) & (norm > TOLERANCE)
@@ -61,7 +61,7 @@ def newton(car: Car, speeds, m, X, free, rows, iterations: int = 40, halvings: i
         trial = X[:, idx].copy()
         trial[free] += step
         trial[3:7] = np.clip(trial[3:7], floor, ends)
-        r2, jac2, ex2 = _linearised(car, Path(speed=speeds[idx]), m[idx], trial, locked[:, idx])
+        r2, jac2, ex2 = residuals_and_jacobian(car, Path(speed=speeds[idx]), m[idx], trial, locked[:, idx])
         before = norm[idx].copy()
         n2 = np.max(np.abs(r2[rows]), axis=0)
         good = ok & np.isfinite(n2) & (n2 < before)
@@ -77,12 +77,14 @@ def newton(car: Car, speeds, m, X, free, rows, iterations: int = 40, halvings: i
             t2 = X[:, at].copy()
             t2[free] += lam * step[:, back]
             t2[3:7] = np.clip(t2[3:7], floor, ends)
-            r3 = _residual(car, Path(speed=speeds[at]), m[at], t2, locked[:, at])
+            r3 = residuals(car, Path(speed=speeds[at]), m[at], t2, locked[:, at])
             n3 = np.max(np.abs(r3[rows]), axis=0)
             down = np.isfinite(n3) & (n3 < before[back])
             if down.any():
                 pick = at[down]
-                r4, jac4, ex4 = _linearised(car, Path(speed=speeds[pick]), m[pick], t2[:, down], locked[:, pick])
+                r4, jac4, ex4 = residuals_and_jacobian(
+                    car, Path(speed=speeds[pick]), m[pick], t2[:, down], locked[:, pick]
+                )
                 put(pick, np.ones(pick.size, dtype=bool), t2[:, down], r4, jac4, ex4)
                 good[back[down]] = True
             back = back[~down]
