@@ -689,6 +689,8 @@ def _pin_gradient(car: Car, path: Path, kind, along_m):
 def _pin_value(car: Car, path: Path, X, kind, along_m):
     """(N,): each state's pinned coordinate: its parameter, an axle's effective slip angle
     (δ + β − a/ρ, β + b/ρ) or a wheel's slip."""
+    if (kind == PIN_LEVEL).all():  # (the states of given parameters: most solves)
+        return X[7].copy()
     n = np.where(along_m, 0.0, X[7])
     c = path.curvature(n)
     out = X[7].copy()

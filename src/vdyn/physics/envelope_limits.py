@@ -745,7 +745,7 @@ def handling_limits(car: Car, path: Path) -> HandlingLimits:
     from vdyn.physics.psi_alpha import CeilingReached
 
     m = np.zeros(2)
-    start = solve(car, path, m, np.zeros(2))
+    start = solve(car, path, m[:1], m[:1]).take(np.array([0, 0]))  # the two searches start from rest
     span = 1.3 * friction_top(car)
     search = Search(
         m=m,

@@ -84,13 +84,15 @@ class Wheel:
         with np.errstate(divide="ignore", invalid="ignore"):
             r = np.where(c_alpha > 0, longitudinal_stiffness(tire, prepared[0]) / c_alpha, 0.0)
         t = np.tan(alpha)
-        rs = r * np.minimum(s, SLIP_END)
+        slip = np.minimum(s, SLIP_END)
+        rs = r * slip
         h = np.hypot(rs, t)
-        sigma = h / (1.0 - np.minimum(s, SLIP_END))
+        sigma = h / (1.0 - slip)
         resultant = np.abs(tire.lateral_at(np.minimum(np.arctan(sigma), NEAR_HALF_PI), prepared))
+        some = h > 0
         with np.errstate(divide="ignore", invalid="ignore"):
-            braking = np.where(h > 0, resultant * rs / h, 0.0)
-            side = np.where(h > 0, resultant * t / h, 0.0)
+            braking = np.where(some, resultant * rs / h, 0.0)
+            side = np.where(some, resultant * t / h, 0.0)
         return braking, side
 
     def _tir_forces(self, s, alpha, fz):
