@@ -219,7 +219,7 @@ class BrushTire(Tire):
 
     def own_longitudinal_stiffness(self, fz):
         if self.longitudinal_stiffness is not None:
-            return np.broadcast_to(float(self.longitudinal_stiffness), np.shape(fz)).astype(float)
+            return np.full(np.shape(fz), float(self.longitudinal_stiffness))
         return self.stiffness(fz)
 
     # λ per unit slip and F/F_z of λ, by pressure distribution

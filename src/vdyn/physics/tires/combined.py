@@ -62,7 +62,7 @@ def longitudinal_stiffness(tire: Tire, fz):
     if own is not None:
         return own
     if tire.longitudinal_stiffness is not None:
-        return np.broadcast_to(float(tire.longitudinal_stiffness), np.shape(fz)).astype(float)
+        return np.full(np.shape(fz), float(tire.longitudinal_stiffness))
     return DEFAULT_LONGITUDINAL_STIFFNESS_PER_LOAD * np.asarray(fz, dtype=float)
 
 

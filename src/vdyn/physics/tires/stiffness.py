@@ -45,6 +45,8 @@ def interp_extrapolate(x, xs, ys):
     xs = np.asarray(xs, dtype=float)
     ys = np.asarray(ys, dtype=float)
     y = np.interp(x, xs, ys)
+    if x.size and xs[0] <= x.min() and x.max() <= xs[-1]:  # inside the table (no NaN): no extrapolation
+        return y
     lo = (ys[1] - ys[0]) / (xs[1] - xs[0])
     hi = (ys[-1] - ys[-2]) / (xs[-1] - xs[-2])
     y = np.where(x < xs[0], ys[0] + lo * (x - xs[0]), y)
@@ -58,9 +60,9 @@ def cornering_stiffness(load, constant=None, table=None):
     extrapolated beyond its ends and never below zero (a stiffness cannot change sign).
     """
     if table is not None:
-        loads, stiffness = zip(*table, strict=True)
+        loads, stiffness = np.asarray(table, dtype=float).T
         return np.maximum(interp_extrapolate(load, loads, stiffness), 0.0)
-    return np.broadcast_to(np.asarray(constant, dtype=float), np.shape(load)).astype(float)
+    return np.full(np.shape(load), constant, dtype=float)
 
 
 def combined_forces(tire, alpha, kappa, fz):
