@@ -325,6 +325,24 @@ def _axles(ch, b, y):
 def _wheel_forces(car: Car, s, alpha, fz, locked, derivatives: bool):
     """The wheels' (b, F_y) (4, …) at slips ``s``, slip angles and loads, locked wheels sliding;
     with ``derivatives``, also their partials [∂/∂s, ∂/∂α, ∂/∂F_z], each a pair [of b, of F_y]."""
+    groups = _groups(car)
+    if len(groups) == 1 and groups[0][0] == [0, 1, 2, 3]:  # one tyre on every wheel: no gathering
+        wheel = groups[0][1]
+        lk = locked
+        if derivatives:
+            out = partials(wheel, s, alpha, fz)
+            if lk.any():
+                slid = _sliding_partials(wheel, alpha, fz)
+                out = (np.where(lk, slid[0], out[0]), np.where(lk, slid[1], out[1])) + tuple(
+                    (np.where(lk, p[0], q[0]), np.where(lk, p[1], q[1])) for p, q in zip(slid[2:], out[2:], strict=True)
+                )
+            parts = [list(pair) for pair in out[2:]]
+            return np.ascontiguousarray(out[0]), np.ascontiguousarray(out[1]), parts
+        bw, yw = wheel.forces(s, alpha, fz)
+        if lk.any():
+            bs, ys = wheel.sliding(alpha, fz)
+            bw, yw = np.where(lk, bs, bw), np.where(lk, ys, yw)
+        return np.ascontiguousarray(bw), np.ascontiguousarray(yw)
     b, y = np.empty(s.shape), np.empty(s.shape)
     parts = [[np.empty(s.shape), np.empty(s.shape)] for _ in range(3)]
     for rows, wheel in _groups(car):
@@ -471,10 +489,13 @@ def residuals_and_jacobian(car: Car, path: Path, m, X, locked):
     y_d = da[1] * np.array([1.0, 1.0, 0.0, 0.0])[:, None]  # ∂y/∂δ (front wheels only)
     b_z = da[0][:, None] * d_alpha + df[0][:, None] * d_fz
     b_d = da[0] * np.array([1.0, 1.0, 0.0, 0.0])[:, None]
-    brk = np.where(locked, b0, ch["demand"])  # the braking force in eqs 42–44
-    brk_z = np.where(locked[:, None], b_z, 0.0)
-    brk_d = np.where(locked, b_d, 0.0)
-    brk_b = np.where(locked, 0.0, dd_b)
+    if locked.any():
+        brk = np.where(locked, b0, ch["demand"])  # the braking force in eqs 42–44
+        brk_z = np.where(locked[:, None], b_z, 0.0)
+        brk_d = np.where(locked, b_d, 0.0)
+        brk_b = np.where(locked, 0.0, dd_b)
+    else:  # every wheel rolling (the same values)
+        brk, brk_z, brk_d, brk_b = ch["demand"], np.zeros(b_z.shape), np.zeros(b_d.shape), dd_b
     bf, br = brk[0] + brk[1], brk[2] + brk[3]
     sf, sr = y0[0] + y0[1] - ch["thrust_f"], y0[2] + y0[3] - ch["thrust_r"]
     front_l = bf + ch["d_front"]
@@ -654,7 +675,7 @@ def residuals(car: Car, path: Path, m, X, locked):
     s = X[3:7]
     ch = _chain(car, path, m, X[7], X[0], X[1], X[2])
     b0, y0 = _wheel_forces(car, s, ch["alpha"], ch["fz"], locked, derivatives=False)
-    brk = np.where(locked, b0, ch["demand"])
+    brk = np.where(locked, b0, ch["demand"]) if locked.any() else ch["demand"]
     bf, br = brk[0] + brk[1], brk[2] + brk[3]
     sf, sr = y0[0] + y0[1] - ch["thrust_f"], y0[2] + y0[3] - ch["thrust_r"]
     cd, sd, cb, sb = ch["cd"], ch["sd"], ch["cb"], ch["sb"]
