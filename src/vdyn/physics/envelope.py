@@ -304,7 +304,6 @@ def _chain(car: Car, path: Path, m, n, delta, beta, brake):
         "sd": sd,
         "cb": cb,
         "sb": sb,
-        "brake": brake,
         "speed_squared": v2,
         "m": m,
     }
@@ -972,10 +971,14 @@ def _newton(car: Car, path: Path, other, X, locked, kind, value, along_m):
 
     def accept(g_idx, good, trial, r2, jac2, n2, ex2):
         nonlocal ex
+        if g_idx.size == 0:
+            return
         if g_idx.size == size:  # every state moves: the new evaluation as it is
             X[:], res[:], jac[:], norm[:] = trial, r2, jac2, n2
             ex = ex2
             return
+        if good.all():  # every state evaluated moves: no selection (the same values)
+            good = slice(None)
         X[:, g_idx], res[:, g_idx], jac[g_idx], norm[g_idx] = trial[:, good], r2[:, good], jac2[good], n2[good]
         for k, v in ex2["chain"].items():
             ex["chain"][k][..., g_idx] = v[..., good]
