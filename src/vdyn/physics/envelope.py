@@ -619,7 +619,7 @@ def _axle_slopes(car: Car, ch, locked, p):
     air_n = p["d_air"][1]
     x_n, y_n = -W * sb, W * cb
     yaw_n = (car.yaw_inertia or 0.0) * ch["m"] * G0 * p["c_n"]
-    rhs = -np.stack(
+    rhs = -np.array(
         [
             front_n * cd + rear_n + air_n * cb - x_n,
             -front_n * sd - y_n + air_n * sb,
@@ -628,9 +628,9 @@ def _axle_slopes(car: Car, ch, locked, p):
     )
     size = cd.size
     mat = np.empty((size, 3, 3))
-    mat[:, 0] = np.stack([sd, np.zeros(size), cd * beta_f + beta_r], axis=1)
-    mat[:, 1] = np.stack([cd, np.ones(size), -sd * beta_f], axis=1)
-    mat[:, 2] = np.stack([-a * cd, np.full(size, bb), a * sd * beta_f], axis=1)
+    mat[:, 0, 0], mat[:, 0, 1], mat[:, 0, 2] = sd, 0.0, cd * beta_f + beta_r
+    mat[:, 1, 0], mat[:, 1, 1], mat[:, 1, 2] = cd, 1.0, -sd * beta_f
+    mat[:, 2, 0], mat[:, 2, 1], mat[:, 2, 2] = -a * cd, bb, a * sd * beta_f
     if not car.drive:  # B = 0: S_F, S_R from eqs 43 and 44
         mat[:, 0] = 0.0
         mat[:, 0, 2] = 1.0
