@@ -224,7 +224,8 @@ def wheel_loads(car: Car, ax_decel, ay, speed_squared=0.0):
     acceleration ``ay`` (m/s²): eqs 27–30 with the spec's lateral transfer; a lifting wheel
     hands its load to the other. The axles' aerodynamic lift at ``speed_squared`` (m²/s²,
     :attr:`Car.lift`; negative lift is downforce) is taken off each axle's wheels equally."""
-    return tuple(_wheel_loads(car, *float_arrays(ax_decel, ay), speed_squared))
+    ax_decel, ay = float_arrays(ax_decel, ay)
+    return tuple(_wheel_loads(car, ax_decel, ay, speed_squared))
 
 
 def _wheel_loads(car: Car, ax_decel, ay, speed_squared):
@@ -241,10 +242,10 @@ def _wheel_loads(car: Car, ax_decel, ay, speed_squared):
     dff = np.minimum(rate_f * ay, np.maximum(front, 0.0))
     dfr = np.minimum(rate_r * ay, np.maximum(rear, 0.0))
     out = np.empty((4,) + np.shape(front))
-    np.add(front, dff, out=out[0])
-    np.subtract(front, dff, out=out[1])
-    np.add(rear, dfr, out=out[2])
-    np.subtract(rear, dfr, out=out[3])
+    np.add(front, dff, out=out[0, ...])
+    np.subtract(front, dff, out=out[1, ...])
+    np.add(rear, dfr, out=out[2, ...])
+    np.subtract(rear, dfr, out=out[3, ...])
     return out
 
 
@@ -267,9 +268,9 @@ def _chain(car: Car, path: Path, m, n, delta, beta, brake):
     shift_r = car.roll_steer[1] * roll + car.compliance[1] * car.rear_static * ay / G0
     eff_f, eff_r = delta + beta - a * c, beta + b * c
     alpha = np.empty((4,) + n.shape)
-    np.subtract(eff_f, shift_f, out=alpha[0])
+    np.subtract(eff_f, shift_f, out=alpha[0, ...])
     alpha[1] = alpha[0]
-    np.subtract(eff_r, shift_r, out=alpha[2])
+    np.subtract(eff_r, shift_r, out=alpha[2, ...])
     alpha[3] = alpha[2]
     thrust_f = 2 * car.front.camber_stiffness * car.camber_per_roll[0] * roll
     thrust_r = 2 * car.rear.camber_stiffness * car.camber_per_roll[1] * roll
@@ -279,9 +280,9 @@ def _chain(car: Car, path: Path, m, n, delta, beta, brake):
         brakes = (brake > 0) & (m > 0) & (car.front_share is not None)
         share = np.where(brakes, car.front_share if car.front_share is not None else 0.0, car.drive_front_share)
         demand = np.empty((4,) + n.shape)
-        np.divide(share * brake, 2, out=demand[0])
+        np.divide(share * brake, 2, out=demand[0, ...])
         demand[1] = demand[0]
-        np.divide((1 - share) * brake, 2, out=demand[2])
+        np.divide((1 - share) * brake, 2, out=demand[2, ...])
         demand[3] = demand[2]
     else:
         d_front = d_rear = d_air = np.zeros(n.shape)
