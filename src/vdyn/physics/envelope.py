@@ -345,7 +345,9 @@ def _wheel_forces(car: Car, s, alpha, fz, locked, derivatives: bool):
         return np.ascontiguousarray(bw), np.ascontiguousarray(yw)
     b, y = np.empty(s.shape), np.empty(s.shape)
     parts = [[np.empty(s.shape), np.empty(s.shape)] for _ in range(3)]
-    for rows, wheel in _groups(car):
+    for wheels, wheel in groups:
+        # adjacent wheels (an axle) as a slice: views, not copies
+        rows = slice(wheels[0], wheels[-1] + 1) if wheels == list(range(wheels[0], wheels[-1] + 1)) else wheels
         sl, al, fl, lk = s[rows], alpha[rows], fz[rows], locked[rows]
         if derivatives:
             out = partials(wheel, sl, al, fl)
