@@ -221,7 +221,9 @@ def _finite(value: Any) -> Any:
 
 
 class Section(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # pydantic's deferred building: a section's own validator is built only if the section is
+    # validated on its own; a spec is validated by Spec's, which holds every section's schema
+    model_config = ConfigDict(extra="forbid", frozen=True, defer_build=True)
 
 
 class UnladenMass(Section):
@@ -411,9 +413,7 @@ class Suspension(Section):
         )
         | None
     ) = None
-    geometry: SuspensionGeometry = Field(
-        default_factory=lambda: SuspensionGeometry(), description="Side-view suspension geometry"
-    )
+    geometry: SuspensionGeometry = Field(default={}, validate_default=True, description="Side-view suspension geometry")
 
 
 class Steering(Section):
@@ -1302,18 +1302,20 @@ class Spec(Section):
     vdyn: Literal[1] = Field(description="Format version, must be 1")
     name: str = Field(min_length=1, description="Vehicle name, shown in outputs")
     notes: str | None = Field(None, description="Free text: sources, assumptions")
-    mass: Mass = Field(default_factory=Mass)
-    geometry: Geometry = Field(default_factory=Geometry)
-    road: Road = Field(default_factory=Road)
-    driveline: Driveline = Field(default_factory=Driveline)
-    suspension: Suspension = Field(default_factory=Suspension)
-    steering: Steering = Field(default_factory=Steering)
-    tires: Tires = Field(default_factory=Tires)
-    brakes: Brakes = Field(default_factory=Brakes)
-    aero: Aero = Field(default_factory=Aero)
-    engine: Engine = Field(default_factory=Engine)
-    transmission: Transmission = Field(default_factory=Transmission)
-    ride: Ride = Field(default_factory=Ride)
+    # an absent section is {} validated by Spec's validator (a default_factory would build the
+    # section's own validator as well: deferred building, see Section)
+    mass: Mass = Field({}, validate_default=True)
+    geometry: Geometry = Field({}, validate_default=True)
+    road: Road = Field({}, validate_default=True)
+    driveline: Driveline = Field({}, validate_default=True)
+    suspension: Suspension = Field({}, validate_default=True)
+    steering: Steering = Field({}, validate_default=True)
+    tires: Tires = Field({}, validate_default=True)
+    brakes: Brakes = Field({}, validate_default=True)
+    aero: Aero = Field({}, validate_default=True)
+    engine: Engine = Field({}, validate_default=True)
+    transmission: Transmission = Field({}, validate_default=True)
+    ride: Ride = Field({}, validate_default=True)
     axles: list[AxleSpec] | None = Field(
         None, description="n axles, front to rear, instead of the two-axle keys (contract section 7)"
     )
