@@ -75,6 +75,9 @@ class _Group(TyperGroup):
             self._listing = False
 
 
+#: the context of every command, the group's and (run directly, :func:`_dispatch`) a calculator's
+_CONTEXT = {"help_option_names": ["-h", "--help"], "max_content_width": 100}
+
 app = typer.Typer(
     cls=_Group,
     name="vdyn",
@@ -83,7 +86,7 @@ app = typer.Typer(
     add_completion=True,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
-    context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100},
+    context_settings=_CONTEXT,
 )
 
 
@@ -491,7 +494,9 @@ def _calculator_click_command(command: str) -> Any:
     from vdyn.calculators import CALCULATORS
 
     calculator = CALCULATORS[command]
-    single = typer.Typer(add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None)
+    single = typer.Typer(
+        add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None, context_settings=_CONTEXT
+    )
     single.command(command, cls=_Calculator, short_help=calculator.summary)(_calculator_command(command, calculator))
     return typer.main.get_command(single)
 
@@ -1056,6 +1061,19 @@ def _click_command() -> Any:
     return typer.main.get_command(app)
 
 
+def _calculator_of(args: list[str]) -> Any:
+    """The click command of the calculator ``args[0]`` names, or None (a tool, or the group's own
+    option): a calculator's command line is parsed by its own command, so the group's other
+    commands, typer's and the tools', are never built (about 0.1x numpy's start-up)."""
+    import os
+
+    from vdyn.calculators import INDEX
+
+    if args and args[0] in INDEX and "_VDYN_COMPLETE" not in os.environ:  # completion: the group's
+        return _calculator_click_command(args[0])
+    return None
+
+
 def run_cli(argv: list[str] | None = None) -> int:
     """Run one command line in this process and return its exit status (never raises).
 
@@ -1130,7 +1148,11 @@ def _dispatch(args: list[str], debug: bool) -> int:
 
     try:
         args = _unit_words(args)
-        result = _click_command().main(args=args, prog_name="vdyn", standalone_mode=False)
+        calculator = _calculator_of(args)
+        if calculator is not None:
+            result = calculator.main(args=args[1:], prog_name=f"vdyn {args[0]}", standalone_mode=False)
+        else:
+            result = _click_command().main(args=args, prog_name="vdyn", standalone_mode=False)
         return result if isinstance(result, int) else 0
     except OutputError:
         raise
