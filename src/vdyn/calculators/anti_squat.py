@@ -12,7 +12,6 @@ from vdyn.options import Bounds
 from vdyn.physics import anti_squat as phys
 from vdyn.physics.loads import mass_of_weight
 from vdyn.physics.ride import ride_rate
-from vdyn.plots import axis_label, column, panels
 from vdyn.result import Column, Result
 from vdyn.units import display_size
 from vdyn.vehicle import Vehicle
@@ -258,6 +257,8 @@ def anti_squat_batch(vehicle: Vehicle, points: int, *, ax: float | None = None):
 def figure(plt, results, units, ax=None):
     """The figure (``--plot``, :meth:`vdyn.result.Result.plot`): Body pitch angle vs
     longitudinal acceleration (braking left, drive right)."""
+    from vdyn.plots import axis_label, column, panels  # a figure's helpers: not imported for a table
+
     fig, ax = panels(plt, ax, (1, 1), figsize=(7, 4.5))
     for r in results:
         accel = column(r, "longitudinal_acceleration", units)

@@ -11,7 +11,6 @@ from vdyn.calculators.base import Calculator
 from vdyn.calculators.needs import Need, require
 from vdyn.physics import ride as phys
 from vdyn.physics.loads import mass_of_weight
-from vdyn.plots import panels, summary_value
 from vdyn.result import Column, Result
 from vdyn.units import display_size, display_unit
 from vdyn.vehicle import Vehicle
@@ -259,6 +258,8 @@ def _shape(x, center, body):
 def figure(plt, results, units, ax=None):
     """The figure (``--plot``, :meth:`vdyn.result.Result.plot`): Bounce and pitch mode shapes:
     the sprung body's vertical motion along the wheelbase."""
+    from vdyn.plots import panels, summary_value  # a figure's helpers: not imported for a table
+
     fig, axes = panels(plt, ax, (2, 1), figsize=(7, 6), sharex=True)
     scale = 1 / display_size("length", units)
     unit = display_unit("length", units)
