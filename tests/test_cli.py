@@ -18,6 +18,7 @@ from vdyn.spec.loader import load_spec
 RWD = "vehicles/gillespie-rwd-sedan.toml"
 FWD = "vehicles/bma4723-fwd-car.toml"
 BRAKE = "vehicles/gillespie-brake-example.toml"
+RIDE = "vehicles/vdyn-ride-example.toml"
 ANSI = "\x1b["
 
 
@@ -191,6 +192,27 @@ def test_heavy_modules_are_not_imported(command, spec):
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=VEHICLES.parent)
     assert "HEAVY []" in proc.stderr.splitlines(), proc.stderr
+
+
+@pytest.mark.parametrize(
+    ("command", "spec"),
+    [("traction", RWD), ("brake-efficiency", BRAKE), ("ride", RIDE), ("anti-squat", RIDE)],
+)
+def test_one_off_builds_only_what_it_runs(command, spec):
+    """A one-off closed-form CSV run (issue 28's 3.5x budget) builds neither the ``vdyn`` group
+    nor its tools' commands (the calculator's own command parses the line), builds Spec's
+    validator only (no section's own: pydantic's deferred building), and imports no plot helper."""
+    code = (
+        f"import sys; from vdyn.cli import main; sys.argv = ['vdyn', {command!r}, {spec!r}, '-f', 'csv']\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+        "import pydantic, vdyn.cli, vdyn.spec.models as m\n"
+        "built = sorted(n for n, c in vars(m).items() if isinstance(c, type) and issubclass(c, pydantic.BaseModel)"
+        " and c.__pydantic_complete__)\n"
+        "group = vdyn.cli._click_command.cache_info().currsize\n"
+        "print('BUILT', built, group, 'vdyn.plots' in sys.modules, file=sys.stderr)"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=VEHICLES.parent)
+    assert "BUILT ['Spec'] 0 False" in proc.stderr.splitlines(), proc.stderr
 
 
 @pytest.mark.parametrize("flag", ["--version", "--help"])
