@@ -194,10 +194,10 @@ import numpy; mark("import numpy")
 import typer; mark("import typer")
 import vdyn.cli; mark("import vdyn.cli (the command line)")
 import pydantic; mark("import pydantic")
-import vdyn.spec.models; mark("the spec models (pydantic's internals, class creation, build)")
+import vdyn.spec.models; mark("the spec models (pydantic's internals, class creation; building deferred)")
 import vdyn.spec.loader, vdyn.vehicle; mark("import the loader and the vehicle model")
 from vdyn.spec.loader import load_spec
-loaded = load_spec(spec); mark("validate the spec (TOML, units, rules)")
+loaded = load_spec(spec); mark("validate the spec (Spec's validator built, then TOML, units, rules)")
 vehicle = vdyn.vehicle.Vehicle.from_spec(loaded); mark("build the vehicle")
 from vdyn.runner import calculate
 result = calculate("traction", vehicle); mark("run traction (with its imports)")

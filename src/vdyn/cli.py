@@ -12,8 +12,7 @@ from typer.core import TyperCommand, TyperGroup
 from vdyn.errors import InputError, OptionError, OutputError, Problem, given, one_line
 
 #: The options every calculator shares: listed after a command's own in ``--help`` (click's plain
-#: help: typer's rich help wrapped the example command lines at 80 columns and cost ~1x numpy's
-#: start-up to print)
+#: help: typer's rich help costs more than the 2x budget, see docs/performance.md, "--help")
 SHARED_PANEL = "Shared options"
 _SHARED = {"fmt", "units", "overrides", "sweeps", "debug", "wide", "no_color", "jobs", "max_seconds", "plot"}
 
@@ -490,7 +489,8 @@ def _calculator_command(command: str, calculator) -> Any:
 
 def _calculator_click_command(command: str) -> Any:
     """The click command of calculator ``command``, built by typer as a one-command app with the
-    settings of ``app`` (the parent context supplies -h/--help and the help width)."""
+    settings of ``app`` and its context's (-h/--help, the help width): the same command whether
+    it runs alone (:func:`_dispatch`) or is looked up in the group."""
     from vdyn.calculators import CALCULATORS
 
     calculator = CALCULATORS[command]
