@@ -12,8 +12,7 @@ from typer.core import TyperCommand, TyperGroup
 from vdyn.errors import InputError, OptionError, OutputError, Problem, given, one_line
 
 #: The options every calculator shares: listed after a command's own in ``--help`` (click's plain
-#: help: typer's rich help wrapped the example command lines at 80 columns and cost ~1x numpy's
-#: start-up to print)
+#: help: typer's rich help costs more than the 2x budget, see docs/performance.md, "--help")
 SHARED_PANEL = "Shared options"
 _SHARED = {"fmt", "units", "overrides", "sweeps", "debug", "wide", "no_color", "jobs", "max_seconds", "plot"}
 
@@ -75,6 +74,9 @@ class _Group(TyperGroup):
             self._listing = False
 
 
+#: the context of every command, the group's and (run directly, :func:`_dispatch`) a calculator's
+_CONTEXT = {"help_option_names": ["-h", "--help"], "max_content_width": 100}
+
 app = typer.Typer(
     cls=_Group,
     name="vdyn",
@@ -83,7 +85,7 @@ app = typer.Typer(
     add_completion=True,
     pretty_exceptions_enable=False,
     rich_markup_mode=None,
-    context_settings={"help_option_names": ["-h", "--help"], "max_content_width": 100},
+    context_settings=_CONTEXT,
 )
 
 
@@ -487,11 +489,14 @@ def _calculator_command(command: str, calculator) -> Any:
 
 def _calculator_click_command(command: str) -> Any:
     """The click command of calculator ``command``, built by typer as a one-command app with the
-    settings of ``app`` (the parent context supplies -h/--help and the help width)."""
+    settings of ``app`` and its context's (-h/--help, the help width): the same command whether
+    it runs alone (:func:`_dispatch`) or is looked up in the group."""
     from vdyn.calculators import CALCULATORS
 
     calculator = CALCULATORS[command]
-    single = typer.Typer(add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None)
+    single = typer.Typer(
+        add_completion=False, pretty_exceptions_enable=False, rich_markup_mode=None, context_settings=_CONTEXT
+    )
     single.command(command, cls=_Calculator, short_help=calculator.summary)(_calculator_command(command, calculator))
     return typer.main.get_command(single)
 
@@ -1056,6 +1061,19 @@ def _click_command() -> Any:
     return typer.main.get_command(app)
 
 
+def _calculator_of(args: list[str]) -> Any:
+    """The click command of the calculator ``args[0]`` names, or None (a tool, or the group's own
+    option): a calculator's command line is parsed by its own command, so the group's other
+    commands, typer's and the tools', are never built (about 0.1x numpy's start-up)."""
+    import os
+
+    from vdyn.calculators import INDEX
+
+    if args and args[0] in INDEX and "_VDYN_COMPLETE" not in os.environ:  # completion: the group's
+        return _calculator_click_command(args[0])
+    return None
+
+
 def run_cli(argv: list[str] | None = None) -> int:
     """Run one command line in this process and return its exit status (never raises).
 
@@ -1130,7 +1148,11 @@ def _dispatch(args: list[str], debug: bool) -> int:
 
     try:
         args = _unit_words(args)
-        result = _click_command().main(args=args, prog_name="vdyn", standalone_mode=False)
+        calculator = _calculator_of(args)
+        if calculator is not None:
+            result = calculator.main(args=args[1:], prog_name=f"vdyn {args[0]}", standalone_mode=False)
+        else:
+            result = _click_command().main(args=args, prog_name="vdyn", standalone_mode=False)
         return result if isinstance(result, int) else 0
     except OutputError:
         raise
