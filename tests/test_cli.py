@@ -447,3 +447,70 @@ def test_option_errors_carry_the_plain_name_and_the_cli_writes_the_flag():
         parse_options("understeer", {"radius": "-5 m"})
     assert exc.value.option == "radius" and exc.value.problems[0].key == "radius"
     assert exc.value.lines[0].startswith("vdyn: --radius: ")
+
+
+def _help_on_a_terminal(args: list[str], columns: int = 80, **env: str) -> str:
+    """What ``vdyn ARGS`` writes to a terminal (a pseudo-terminal ``columns`` wide)."""
+    import fcntl
+    import os
+    import pty
+    import struct
+    import termios
+
+    main_fd, terminal = pty.openpty()
+    fcntl.ioctl(terminal, termios.TIOCSWINSZ, struct.pack("HHHH", 60, columns, 0, 0))
+    environ = {k: v for k, v in os.environ.items() if k not in ("NO_COLOR", "COLUMNS", "FORCE_COLOR")}
+    proc = subprocess.Popen(
+        [sys.executable, "-c", "from vdyn.cli import main; main()", *args],
+        stdout=terminal,
+        stderr=terminal,
+        env={**environ, "TERM": "xterm-256color", **env},
+        cwd=VEHICLES.parent,
+    )
+    os.close(terminal)
+    chunks = []
+    while True:
+        try:
+            chunk = os.read(main_fd, 65536)
+        except OSError:  # the terminal's other end closed
+            break
+        if not chunk:
+            break
+        chunks.append(chunk)
+    proc.wait(timeout=60)
+    os.close(main_fd)
+    return b"".join(chunks).decode().replace("\r\n", "\n")
+
+
+def test_help_on_a_terminal_is_typers_rich_help_with_the_shared_options_last():
+    """Issue 29 item 1: on a terminal, rich panels, the command's own options before a "Shared
+    options" panel; TOML names shown as written; an example fits 80 columns."""
+    text = _help_on_a_terminal(["combined-braking-envelope", "--help"])
+    assert "\x1b[" in text
+    plain = "\n".join(line.rstrip() for line in re.sub(r"\x1b\[[0-9;]*m", "", text).splitlines())
+    assert plain.index("╭─ Options") < plain.index("--radius") < plain.index("╭─ Shared options")
+    assert plain.index("╭─ Shared options") < plain.index("--format") < plain.index("--no-color")
+    assert max(len(line) for line in plain.splitlines()) <= 80
+    assert "vehicles/rrl-lr314-saloon.toml \\\n     --plot envelope.png\n" in plain
+    top = re.sub(r"\x1b\[[0-9;]*m", "", _help_on_a_terminal(["--help"]))
+    assert "│ check " in top and "Run [[checks]]: exit 1 if one fails." in top
+    assert "A TOML file of [[checks]]" in re.sub(r"\x1b\[[0-9;]*m", "", _help_on_a_terminal(["check", "--help"], 100))
+
+
+@pytest.mark.parametrize(("args", "env"), [(["--no-color"], {}), ([], {"NO_COLOR": "1"})])
+def test_help_with_no_color_is_plain_text_on_a_terminal(args, env):
+    text = _help_on_a_terminal(["traction", "--help", *args], **env)
+    assert "\x1b" not in text and "╭" not in text
+    assert "\nShared options:\n" in text
+
+
+def test_a_one_off_csv_run_imports_neither_rich_nor_typers_rich_help():
+    """The one-off budget (3.5x numpy): rich is for tables and the terminal's help only."""
+    code = (
+        "import sys; from vdyn.cli import run_cli\n"
+        f"code = run_cli(['traction', {str(VEHICLES / 'rrl-lr314-saloon.toml')!r}, '-f', 'csv'])\n"
+        "rich = sorted(m for m in ('rich', 'typer.rich_utils') if m in sys.modules)\n"
+        "print('RICH', code, rich, file=sys.stderr)"
+    )
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=VEHICLES.parent)
+    assert "RICH 0 []" in proc.stderr.splitlines(), proc.stderr

@@ -11,17 +11,82 @@ from typer.core import TyperCommand, TyperGroup
 
 from vdyn.errors import InputError, OptionError, OutputError, Problem, given, one_line
 
-#: The options every calculator shares: listed after a command's own in ``--help`` (click's plain
-#: help: typer's rich help costs more than the 2x budget, see docs/performance.md, "--help")
+#: The options every calculator shares: listed after a command's own in ``--help`` (in a section,
+#: or on a terminal typer's rich panel, of their own)
 SHARED_PANEL = "Shared options"
 _SHARED = {"fmt", "units", "overrides", "sweeps", "debug", "wide", "no_color", "jobs", "max_seconds", "plot"}
+
+#: ``--no-color`` on the command line being run (:func:`run_cli`): its help is plain text
+_NO_COLOR_ARG = [False]
+
+
+def _rich_help() -> bool:
+    """Whether ``--help`` is typer's rich help: on a terminal only, never with ``NO_COLOR`` or
+    ``--no-color`` (then, and on a pipe, click's plain text: no escape codes, and rich is not
+    imported)."""
+    import os
+
+    try:
+        tty = sys.stdout.isatty()
+    except (AttributeError, ValueError, OSError):
+        tty = False
+    return tty and not os.environ.get("NO_COLOR") and not _NO_COLOR_ARG[0]
+
+
+def _rich_format_help(command: Any, ctx: Any, formatter: Any, plain_format_help: Any) -> None:
+    """Typer's rich help of ``command`` on a terminal (help texts escaped, so that a TOML name
+    such as ``[[checks]]`` is shown, not read as a rich style), else click's plain help."""
+    if not _rich_help():
+        command.rich_markup_mode = None
+        plain_format_help(ctx, formatter)
+        return
+    from rich.markup import escape
+
+    texts = [command, *command.get_params(ctx)]
+    saved = [(item, item.help) for item in texts]
+    command.rich_markup_mode = "rich"
+    try:
+        for item, text in saved:
+            if text:
+                item.help = escape(_example_lines(text) if item is command else text)
+        plain_format_help(ctx, formatter)
+    finally:
+        for item, text in saved:
+            item.help = text
+        command.rich_markup_mode = None
+
+
+def _example_lines(text: str, width: int = 72) -> str:
+    """A help text for rich, which reflows nothing but wraps at the terminal: click's ``\\b``
+    markers dropped and an example command line longer than ``width`` continued on the next
+    line with a shell ``\\`` (so that it still runs when pasted)."""
+    lines: list[str] = []
+    for line in text.replace("\n\b\n", "\n").split("\n"):
+        indent = line[: len(line) - len(line.lstrip())]
+        while len(line) > width and indent and line.lstrip().startswith("vdyn "):
+            cut = line.rfind(" ", len(indent) + 1, width - 2)
+            if cut < 0:
+                break
+            lines.append(line[:cut] + " \\")
+            line = indent + "    " + line[cut + 1 :]
+        lines.append(line)
+    return "\n".join(lines)
 
 
 class _Command(TyperCommand):
     """A vdyn command whose help lists its own options, then (a calculator's) the shared ones
-    in a section of their own."""
+    in a section of their own (a panel of their own in typer's rich help)."""
 
     shared = False
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        for param in self.params:
+            if self.shared and param.name in _SHARED:
+                param.rich_help_panel = SHARED_PANEL  # type: ignore[attr-defined]
+
+    def format_help(self, ctx: Any, formatter: Any) -> None:
+        _rich_format_help(self, ctx, formatter, super().format_help)
 
     def format_options(self, ctx: Any, formatter: Any) -> None:
         sections: dict[str, list] = {"Arguments": [], "Options": [], SHARED_PANEL: []}
@@ -62,14 +127,25 @@ class _Group(TyperGroup):
 
         if cmd_name in INDEX:
             if self._listing:  # its one line only
-                return TyperCommand(cmd_name, short_help=INDEX[cmd_name][1])
+                return TyperCommand(cmd_name, short_help=self._listed(INDEX[cmd_name][1]))
             return _calculator_click_command(cmd_name)
-        return super().get_command(ctx, cmd_name)
+        command = super().get_command(ctx, cmd_name)
+        if self._listing and self.rich_markup_mode and command is not None:
+            return TyperCommand(cmd_name, short_help=self._listed(command.short_help or ""))
+        return command
 
-    def format_commands(self, ctx: Any, formatter: Any) -> None:
-        self._listing = True
+    def _listed(self, short_help: str) -> str:
+        """A command's line in the listing, escaped for rich's markup in the rich help."""
+        if not self.rich_markup_mode:
+            return short_help
+        from rich.markup import escape
+
+        return escape(short_help)
+
+    def format_help(self, ctx: Any, formatter: Any) -> None:
+        self._listing = True  # plain and rich help alike list the commands from the index
         try:
-            super().format_commands(ctx, formatter)
+            _rich_format_help(self, ctx, formatter, super().format_help)
         finally:
             self._listing = False
 
@@ -1085,6 +1161,7 @@ def run_cli(argv: list[str] | None = None) -> int:
     if source is not None:
         source.reset_stdin()
     saved, saved_err = sys.stdout, sys.stderr
+    _NO_COLOR_ARG[0] = "--no-color" in args
     sys.stdout = _Stdout(saved)
     if _narrow_encoding(saved_err) is not None:
         sys.stderr = _Stderr(saved_err)
