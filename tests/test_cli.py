@@ -175,6 +175,16 @@ def test_validate():
     assert f"{RWD}: OK" in bad.stdout
 
 
+def _after_a_csv_run(command: str, spec: str, then: str) -> subprocess.CompletedProcess:
+    """A fresh interpreter that runs ``vdyn COMMAND SPEC -f csv`` through ``vdyn.cli.main``,
+    then the code ``then`` (which reports on stderr what the run left in the process)."""
+    code = (
+        f"import sys; from vdyn.cli import main; sys.argv = ['vdyn', {command!r}, {spec!r}, '-f', 'csv']\n"
+        "try:\n    main()\nexcept SystemExit:\n    pass\n" + then
+    )
+    return subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=VEHICLES.parent)
+
+
 @pytest.mark.parametrize(
     ("command", "spec"),
     [("traction", RWD), ("brake-efficiency", BRAKE), ("understeer", "vehicles/bma4723-course-car.toml")],
@@ -183,14 +193,13 @@ def test_heavy_modules_are_not_imported(command, spec):
     """A closed-form CSV run imports neither scipy, matplotlib nor rich (tables only), nor pint
     for a spec in vdyn's own units (vdyn.quantities), nor numpy.ma (~20 ms, which ``np.unique``
     pulls in), nor dask (only for --scheduler, vdyn.cluster)."""
-    code = (
-        f"import sys; from vdyn.cli import main; sys.argv = ['vdyn', {command!r}, {spec!r}, '-f', 'csv']\n"
-        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+    proc = _after_a_csv_run(
+        command,
+        spec,
         "heavy = ('scipy', 'matplotlib', 'rich', 'pint', 'numpy.ma', 'dask', 'distributed')\n"
         "heavy = sorted(m for m in heavy if m in sys.modules)\n"
-        "print('HEAVY', heavy, file=sys.stderr)"
+        "print('HEAVY', heavy, file=sys.stderr)",
     )
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=VEHICLES.parent)
     assert "HEAVY []" in proc.stderr.splitlines(), proc.stderr
 
 
@@ -202,16 +211,15 @@ def test_one_off_builds_only_what_it_runs(command, spec):
     """A one-off closed-form CSV run (issue 28's 3.5x budget) builds neither the ``vdyn`` group
     nor its tools' commands (the calculator's own command parses the line), builds Spec's
     validator only (no section's own: pydantic's deferred building), and imports no plot helper."""
-    code = (
-        f"import sys; from vdyn.cli import main; sys.argv = ['vdyn', {command!r}, {spec!r}, '-f', 'csv']\n"
-        "try:\n    main()\nexcept SystemExit:\n    pass\n"
+    proc = _after_a_csv_run(
+        command,
+        spec,
         "import pydantic, vdyn.cli, vdyn.spec.models as m\n"
         "built = sorted(n for n, c in vars(m).items() if isinstance(c, type) and issubclass(c, pydantic.BaseModel)"
         " and c.__pydantic_complete__)\n"
         "group = vdyn.cli._click_command.cache_info().currsize\n"
-        "print('BUILT', built, group, 'vdyn.plots' in sys.modules, file=sys.stderr)"
+        "print('BUILT', built, group, 'vdyn.plots' in sys.modules, file=sys.stderr)",
     )
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=VEHICLES.parent)
     assert "BUILT ['Spec'] 0 False" in proc.stderr.splitlines(), proc.stderr
 
 
