@@ -272,6 +272,21 @@ def _group_alive(pgid: int) -> bool:
     return True
 
 
+def _group_members(pgid: int) -> list[int]:
+    """The processes of the process group ``pgid`` (Linux's /proc: field 5 of ``stat``)."""
+    members = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+            except OSError:
+                continue
+            if int(fields[2]) == pgid:
+                members.append(int(entry.name))
+    return members
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads the process group from /proc")
 def test_ctrl_c_exits_130_at_once_and_leaves_no_process(tmp_path):
     """SIGINT to the process group (a terminal's Ctrl-C) while workers run heavy specs."""
     heavy = []
@@ -286,8 +301,13 @@ def test_ctrl_c_exits_130_at_once_and_leaves_no_process(tmp_path):
         stderr=subprocess.PIPE,
         start_new_session=True,
     )
-    time.sleep(0.8)  # the pool is running
+    # the pool is running: its workers are in the run's process group (a fixed wait was too
+    # short on a loaded machine: the signal came during the imports, before --junit's file)
+    deadline = time.monotonic() + 30
+    while len(_group_members(proc.pid)) < 3 and time.monotonic() < deadline:
+        time.sleep(0.05)
     assert proc.poll() is None
+    assert len(_group_members(proc.pid)) >= 3, "no workers started"
     os.killpg(proc.pid, signal.SIGINT)
     start = time.monotonic()
     _, err = proc.communicate(timeout=10)
