@@ -19,8 +19,9 @@ inputs (:class:`vdyn.physics.envelope.Car`'s fields) and the tyres' own force fu
   in steps of at most 0.001 g, each checked to be on the branch: solved back, it returns to
   the last; the equations can have another solution at the same (m, n)) to the first one
   without control (where a wheel locks between two steps, the 1e-3 g before its lock scanned in
-  1e-5 g steps: the slope along the solution turns through infinity just before a lock),
-  then bisection to 1e-9 g; its label from the first state beyond (the failing test),
+  1e-5 g steps: the slope along the solution turns through infinity just before a lock; where
+  the state at the scan's start fails, control was lost before it: bisected from the last
+  passing step), then bisection to 1e-9 g; its label from the first state beyond (the failing test),
   or, where none exists, the axle with the smaller reserve of side force (the paper's "the
   required front wheels sideways force exceeds that available", its peak over α found by the
   0.01° scan at the last state's loads and braking forces).
@@ -433,8 +434,9 @@ class Reference:
         """(last passing value, failing value or None): the states followed from ``lo`` in
         :data:`STEP` steps; where a wheel locks between two passing steps, its lock is bisected
         and the 1e-3 g before it scanned in 1e-5 g steps (the slope along the solution turns
-        through infinity just before a lock: LR 314's looping curves), then bisection to
-        :data:`BISECT`."""
+        through infinity just before a lock: LR 314's looping curves) once the state at its
+        start passes (else from the last passing step: control lost before it), then bisection
+        to :data:`BISECT`."""
         x = lo + STEP
         while x <= top:
             st = self._follow(x, lo, lo_st, state_at)
@@ -459,6 +461,8 @@ class Reference:
                 b = mid
         prev = max(lo, a - 1e-3)
         prev_st = lo_st if prev == lo else self._follow(prev, lo, lo_st, state_at)
+        if not self.feasible(prev_st)[0]:  # control lost earlier than 1e-3 g before the lock
+            return self._bisect(lo, lo_st, prev, state_at)
         for x in np.linspace(prev, a, 101)[1:]:
             st = self._follow(x, prev, prev_st, state_at)
             if not self.feasible(st)[0]:
