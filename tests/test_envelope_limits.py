@@ -169,3 +169,32 @@ def test_spin_to_plough_is_where_the_branch_starts_to_fold():
     label = partial(_branch_ploughs, car, path, z=z, X=fold.X.copy(), kind=kind, locked=fold.locked.copy())
     assert not label(root - 2e-7)
     assert label(root + 2e-7)
+
+
+def test_a_wheel_locked_on_the_way_is_crossed_only_at_its_lock():
+    """Issue 27: a step of the search that landed on a state with a wheel newly locked and
+    control was taken as the new low end, the branch between unchecked. On the .tir saloon at
+    45.8 m the first step from n = 0 (0.2925 g) found the rear inner wheel locked, and eq.
+    33's margin, failing on the rolling branch before that lock, was never seen: at m = 0.70
+    the limit was 0.380285 g plough, at 0.75 0.329860 g plough, and the summary's spin to
+    plough 0.690001 g. The reference's limits (tests/reference_envelope.py,
+    ``Reference(car, radius=45.8).limit(m)``, about a minute each): 0.70: 0.2870349652 spin,
+    0.75: 0.2374549125 spin; spin, too, at 0.63, 0.65, 0.71, 0.72, 0.78, 0.84, 0.90 and 0.94,
+    where the search gave plough at 0.70–0.78 and 0.84–0.94."""
+    car, _ = build_car(Vehicle.from_spec(load_spec(TIR)), None)
+    got = max_cornering(car, np.array([0.70, 0.75]), phys.Path(radius=45.8))
+    assert got.limit == pytest.approx([0.2870349652, 0.2374549125], abs=2e-8)
+    assert list(got.why) == ["spin", "spin"]
+    assert envelope_summary(car, 45.8).spin_to_plough_deceleration is None
+
+
+def test_the_margin_failing_just_before_a_lock_ends_the_limit_with_downforce():
+    """The same on the F1 car at 45.8 m and m = 0.90 (its downforce is not in the reference):
+    the states followed from n = 0 in steps of 0.002 g (each solved from the last, the fewest
+    locked wheels) keep every wheel rolling and control to 1.202 g, lose eq. 33's margin at
+    1.204 g (spin, margin -0.003), regain it at 1.214 g and lock the rear inner wheel at
+    1.216 g; the search jumped over the window to 1.535 g plough."""
+    car, _ = build_car(Vehicle.from_spec(load_spec(str(VEHICLES / "tumftm-f1-2017.toml"))), None)
+    got = max_cornering(car, np.array([0.90]), phys.Path(radius=45.8))
+    assert 1.202 < float(got.limit[0]) < 1.204
+    assert got.why[0] == "spin"

@@ -21,13 +21,19 @@ through the fold in the coordinate of the fold event falling toward its root (an
 effective slip angle, a wheel's slip; :data:`FOLD_PIN`), finding where dp/dζ = 0 by regula
 falsi on dp/dζ (a prediction kept 0.1 % of the bracket from its ends); a regular event
 crossed before the fold is then found in that coordinate; a coordinate that itself turns
-back (dp/dζ growing) is given up for the level bracket. A wheel that locks on the way
-either ends control (no state with control just beyond its lock) or the search goes on
-from the state with it locked; a trial that would need both wheels of an axle locked is no
-state on the branch (it is not solved). The limit is the last feasible state (within 1e-9 g
-of the root); ``plough`` when the front fails first (its slope, its
-turn, both its wheels locked, a front wheel's lock without a state beyond), ``spin`` when
-the rear does or eq. 33 fails, ``none`` if control is never lost below the range's top.
+back (dp/dζ growing) is given up for the level bracket. A wheel that locks on the way is
+crossed only at its lock: a trial whose state has another lock pattern than the low end's
+(a wheel locked between them) bounds the bracket as a trial off the branch does, even where
+that state has control, so that the low end's branch is followed up to the lock (the lock
+event's root, as a fold in the wheel's slip, or the level bracket closed on the change) and
+its events are checked on the way (eq. 33's margin can fail just before a lock and hold
+again beyond it); there the lock either ends control (no state with control just beyond
+it) or the search goes on from the state just beyond it, the wheel locked. A trial that
+would need both wheels of an axle locked is no state on the branch (it is not solved).
+The limit is the last feasible state (within 1e-9 g of the root); ``plough`` when the front
+fails first (its slope, its turn, both its wheels locked, a front wheel's lock without a
+state beyond), ``spin`` when the rear does or eq. 33 fails, ``none`` if control is never
+lost below the range's top.
 
 The summary's crossings are roots too: the largest deceleration the first failure in m at
 n = 0 (from the deceleration at which the drags alone decelerate the car, where no tyre
@@ -77,8 +83,9 @@ FOLD_TOLERANCE = 1e-13
 #: The largest step of a search, as a share of its range (the states are followed, not
 #: sampled: a step this size keeps each solve near the last state).
 MAX_STEP = 1.0 / 4
-#: Rounds of a search before it gives up (never reached on the bundled cars).
-ROUNDS = 80
+#: Rounds of a search before it gives up (never reached on the bundled cars: each lock on the
+#: way takes up to about 30 rounds to find, and a search may cross several).
+ROUNDS = 200
 #: Events, each about linear near its root: eq. 33's margin and the front and rear slopes
 #: along the solution (per the axles' static cornering stiffness) are regular along the
 #: branch (states exist on both sides of their roots); the front and rear turns (the branch
@@ -177,6 +184,7 @@ def first_failure(car: Car, path: Path, search: Search, start: States) -> Failur
     hi_known = np.zeros(size, dtype=bool)
     ev_hi = np.full(ev_lo.shape, np.nan)  # at a failing state on the low end's branch
     hi_why = np.full(size, "", dtype=object)
+    hi_lock = np.zeros(size, dtype=bool)  # the high end passes on another lock pattern (a change ahead)
     kept = np.zeros(size, dtype=int)  # Illinois: rounds the low end moved in a row
     span = hi_p - lo_p if search.span is None else np.asarray(search.span, dtype=float)
     # the fold mode: the pinned coordinate, its bracket and dp/dζ at both ends
@@ -305,26 +313,27 @@ def first_failure(car: Car, path: Path, search: Search, start: States) -> Failur
         # ---- level mode: move the bracket
         nl = levels.size
         for j, i in enumerate(levels):
-            if ok[j]:
-                if same[j]:
-                    prev_p[i], ev_prev[:, i] = lo_p[i], ev_lo[:, i]
-                    tan_prev[:, i] = lo.tangent[:, i]
-                else:  # a new branch (a wheel locked on the way): no secant across it
-                    prev_p[i], ev_prev[:, i] = np.nan, np.nan
-                    hi_known[i] = hi_known[i] and False
+            if ok[j] and same[j]:
+                prev_p[i], ev_prev[:, i] = lo_p[i], ev_lo[:, i]
+                tan_prev[:, i] = lo.tangent[:, i]
                 lo_p[i], ev_lo[:, i] = trial[j], ev[:, j]
                 kept[i] += 1
                 trail[i].append((float(trial[j]), st.X[:, j].copy()))
             else:
+                # a failure, or a state on another lock pattern (a wheel locked on the way): the
+                # low end's branch is followed up to the change before it is crossed
                 hi_p[i], hi_known[i] = trial[j], True
                 ev_hi[:, i] = np.where(same[j], ev[:, j], np.nan)
                 hi_why[i] = labels[j] if same[j] else "none"
+                hi_lock[i] = bool(ok[j])
                 kept[i] = 0
-        good = np.nonzero(ok[:nl])[0]
+        good = np.nonzero(ok[:nl] & same[:nl])[0]
         if good.size:
             lo.put(levels[good], st.take(good))
         # a failure with no state on the low end's branch: a fold ahead, followed in its coordinate
-        ahead = [j for j in range(nl) if not ok[j] and not same[j] and np.isfinite(prev_p[levels[j]])]
+        # (a state with a wheel locked on the way: the low end's branch folds at the lock before it)
+        locking = (st.locked[:, :nl] >= lo.locked[:, levels]).all(axis=0)
+        ahead = [j for j in range(nl) if not same[j] and (not ok[j] or locking[j]) and np.isfinite(prev_p[levels[j]])]
         if ahead:
             rows = levels[ahead]
             # the fold event predicted first (the regular events have states beyond their
@@ -439,8 +448,11 @@ def first_failure(car: Car, path: Path, search: Search, start: States) -> Failur
                 finished[i] = True  # the top: no limit
         done = idx[finished[idx]]
         # a lock ends the limit unless a state with control exists just beyond it (the wheel
-        # locked, its axle taking the loss); an axle's turn has no state beyond
-        beyond = [i for i in done if fold[i] >= 5 and target[i] < 0]
+        # locked, its axle taking the loss); an axle's turn has no state beyond. (A level
+        # bracket closed on a change of lock pattern, its high end passing: the same.)
+        beyond = [
+            i for i in done if (fold[i] >= 5 and target[i] < 0) or (fold[i] < 0 and event[i] == -2 and hi_lock[i])
+        ]
         if beyond:
             rows = np.array(beyond)
             probe = solve(
@@ -462,11 +474,13 @@ def first_failure(car: Car, path: Path, search: Search, start: States) -> Failur
                     lo.put(np.array([i]), probe.take(np.array([j])))
                     ev_lo[:, i] = _event_values(car, path, probe.take(np.array([j])), use_margin[[i]], refs)[:, 0]
                     prev_p[i], ev_prev[:, i] = np.nan, np.nan
-                    hi_p[i], hi_known[i] = search.top[i], False
+                    hi_p[i], hi_known[i], hi_lock[i] = search.top[i], False, False
                     event[i] = -1
                     trail[i].append((float(lo_p[i]), probe.X[:, j].copy()))
                 else:
                     hi_p[i], hi_known[i] = lo_p[i] + BEYOND, True
+                    if hi_lock[i]:
+                        hi_why[i], hi_lock[i] = probe.failure[j], False
         active[idx[finished[idx]]] = False
     why = np.full(size, "none", dtype=object)
     for i in range(size):
