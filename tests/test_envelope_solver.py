@@ -196,3 +196,28 @@ def test_a_start_from_the_first_approximation_that_needs_an_axle_locked_is_left_
     # below it the start is the full procedure's
     ok = phys.solve(car, PATH, np.array([0.25]), np.zeros(1), axle_locks=False)
     assert ok.feasible[0] and ok.solved[0]
+
+
+def test_the_halved_steps_of_one_newton_iteration_are_linearised_together(monkeypatch):
+    # The brush car's 51 starts from the first approximation backtrack in several attempts of
+    # one iteration (residuals alone): the states each attempt accepts are linearised once,
+    # together, after the attempts, not once per attempt (a linearisation between two residual
+    # evaluations would be one per attempt).
+    car = car_of("rrl-lr314-brush")
+    m = np.round(np.arange(0.0, 0.505, 0.01), 10)
+    calls: list[str] = []
+    linearise, residual = phys.residuals_and_jacobian, phys.residuals
+
+    def counted_linearise(*args):
+        calls.append("J")
+        return linearise(*args)
+
+    def counted_residual(*args):
+        calls.append("r")
+        return residual(*args)
+
+    monkeypatch.setattr(phys, "residuals_and_jacobian", counted_linearise)
+    monkeypatch.setattr(phys, "residuals", counted_residual)
+    phys.solve(car, PATH, m, np.zeros(m.size), axle_locks=False)
+    sequence = "".join(calls)
+    assert "r" in sequence and "rJr" not in sequence

@@ -938,7 +938,8 @@ def _newton(car: Car, path: Path, other, X, locked, kind, value, along_m):
     """Newton's method on the states (flat, N), each with its lock pattern and pin; X[7] is
     each state's search parameter (m where ``along_m``, else n) and ``other`` the fixed one.
     A full step is taken where the largest residual falls; else it is halved (at most three
-    times, the residuals alone evaluated), slips kept in range. A state that cannot descend,
+    times, the residuals alone evaluated; the states each halving accepts linearised together
+    after the last), slips kept in range. A state that cannot descend,
     or that needs two slow steps in a row (halved, or gaining less than half), has no
     solution near (the search beyond a fold, a wheel past its peak). Returns (X, solved,
     J (N, 8, 8), extras)."""
@@ -1009,6 +1010,7 @@ def _newton(car: Car, path: Path, other, X, locked, kind, value, along_m):
         back = np.nonzero(finite & ~good)[0]
         lam = 1.0
         found = np.zeros(idx.size, dtype=bool)
+        takes, points = [], []  # the halved steps accepted, linearised together after the attempts
         for _attempt in range(3):
             if back.size == 0:
                 break
@@ -1019,11 +1021,14 @@ def _newton(car: Car, path: Path, other, X, locked, kind, value, along_m):
             n3 = residual_norm(at, t2)
             ok = np.isfinite(n3) & (n3 < before[back] * (1 - 1e-4 * lam))
             if ok.any():
-                take = back[ok]
-                r4, jac4, n4, ex4 = evaluate(idx[take], t2[:, ok])
-                accept(idx[take], np.ones(take.size, dtype=bool), t2[:, ok], r4, jac4, n4, ex4)
-                found[take] = True
+                takes.append(back[ok])
+                points.append(t2[:, ok])
+                found[back[ok]] = True
             back = back[~ok]
+        if takes:
+            take, t4 = (takes[0], points[0]) if len(takes) == 1 else (np.concatenate(takes), np.hstack(points))
+            r4, jac4, n4, ex4 = evaluate(idx[take], t4)
+            accept(idx[take], np.ones(take.size, dtype=bool), t4, r4, jac4, n4, ex4)
         moved = good | found
         # slow: a damped step, or one that gained less than half (a solution converges fast)
         slow[idx] = np.where(moved & (found | (norm[idx] > 0.5 * before)), slow[idx] + 1, 0)
