@@ -85,3 +85,42 @@ def test_a_fold_just_inside_the_bracket_is_stepped_to_not_bisected():
 
     z = float(fold_step(*(np.array([v]) for v in (0.0, rate(0.0), 1.0, rate(1.0), np.nan, np.nan, 0.2)))[0])
     assert 0.998 <= z < 0.999999
+
+
+def test_a_convex_fold_event_is_bracketed_in_few_rounds():
+    # an event linear in the parameter only near its root, as an axle's turn (dp/dζ)² is toward
+    # a fold (on the SAAB 9-3 it falls as (p* − p)^q, q from 1.6 to 1.1 over the last 0.11 g):
+    # the secants through passing values predict about half the remaining step, so that a run
+    # of passing steps goes 50 % past its predictions (10 % only for the first of a run; 12
+    # rounds before a failing value is known with 10 % throughout)
+    root, c = 0.9729, 0.003
+
+    def event(x):
+        return (root - x) * (abs(root - x) + c) ** 0.6
+
+    a, b, known, kept = 0.0, 3.0, False, 0
+    e_a, p_prev, e_prev = np.array([[event(a)]]), np.nan, np.full((1, 1), np.nan)
+    rounds = 0
+    while not known:
+        rounds += 1
+        t = float(
+            level_step(
+                np.array([a]),
+                np.array([b]),
+                np.array([known]),
+                e_a,
+                np.array([p_prev]),
+                e_prev,
+                np.full((1, 1), np.nan),
+                np.array([kept]),
+                np.array([0.33]),
+            )[0]
+        )
+        e_t = np.array([[event(t)]])
+        if e_t[0, 0] > 0:
+            p_prev, e_prev, a, e_a, kept = a, e_a, t, e_t, kept + 1
+        else:
+            b, known = t, True
+    assert a < root < b and rounds <= 9
+    lo, hi = search([event], 3.0)
+    assert lo <= root <= hi

@@ -232,6 +232,8 @@ def first_failure(car: Car, path: Path, search: Search, start: States) -> Failur
             ev_hi[:, levels],
             kept[levels],
             span[levels] * MAX_STEP,
+            # (no step stretched past its prediction where a wheel is near its lock)
+            ~(ev_lo[5:, levels] < LOCK_NEAR).any(axis=0),
         )
         sub_x, sub_t = lo.X[:, levels], lo.tangent[:, levels]
         # the tangent, and its change since the last state on the branch (a second-order predictor)

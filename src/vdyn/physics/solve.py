@@ -5,7 +5,8 @@ returns the next trial of each, so that one solve serves every search of a round
 A limit is the first root of one of several events (functions of the search's parameter,
 positive while control holds), known only at the values the search has solved. Before a
 failing value is known, the next trial is 10 % past the earliest root the secants of the
-events through the last two passing values predict (at most a step); once one is, regula
+events through the last two passing values predict, 50 % past it from the second of a run of
+passing values on (:data:`OVERSHOOT`; at most a step); once one is, regula
 falsi toward the failing value's events (the Illinois weighting once the low end has moved
 twice in a row), bisection where a prediction leaves the bracket. Through a fold of the
 branch the parameter itself turns: :func:`fold_step` follows it in a coordinate that grows
@@ -16,8 +17,18 @@ from __future__ import annotations
 
 import numpy as np
 
+#: How far past the earliest predicted root a search steps while no failing value is known, as
+#: a multiple of the predicted step: the first step from a passing value, and each later one
+#: of a run of passing values (the low end moved at least twice in a row). A fold event such as
+#: an axle's turn, (dp/dζ)², is linear in p only near its root: on the SAAB 9-3's front turn it
+#: falls as (p* − p)^q with q from 1.6 down to 1.1 over the last 0.11 g, so that each secant
+#: through two passing values predicted about half the remaining step (ten rounds to reach the
+#: fold at 1.1, six at 1.5). Not where a wheel is near its lock (the limit searches pass
+#: ``stretch`` False there): a longer step may then land on another branch of the solutions.
+OVERSHOOT = (1.1, 1.5)
 
-def level_step(a, b, known, e_lo, p_prev, e_prev, e_hi, kept, max_step):
+
+def level_step(a, b, known, e_lo, p_prev, e_prev, e_hi, kept, max_step, stretch=True):
     """The next value of each search's parameter in its bracket [a, b] (``known``: b fails; else
     b is only the search's top): the earliest root its events predict (``e_lo`` (k, N) the
     events' values at a, positive while they pass; ``e_prev`` at the passing value ``p_prev``
@@ -25,7 +36,8 @@ def level_step(a, b, known, e_lo, p_prev, e_prev, e_hi, kept, max_step):
     regula falsi toward a known failing state's values (Illinois: halved for each round past the
     first that the low end has moved in a row), else the secant through the last two passing states — kept inside
     the bracket (bisection where a prediction leaves it), at most ``max_step`` above ``a``
-    while no failure is known."""
+    while no failure is known; ``stretch`` (per search) False keeps every step 10 % past its
+    prediction (:data:`OVERSHOOT`)."""
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         weight = 0.5 ** np.maximum(kept - 1, 0)
         falsi = np.where(
@@ -36,8 +48,11 @@ def level_step(a, b, known, e_lo, p_prev, e_prev, e_hi, kept, max_step):
         slope_ok = np.isfinite(p_prev) & (e_prev > e_lo) & np.isfinite(e_prev) & np.isfinite(e_lo)
         secant = np.where(slope_ok, a + e_lo * (a - p_prev) / (e_prev - e_lo), np.inf)
         guess = np.minimum(falsi, secant).min(axis=0)
-    # no failing state known yet: 10 % past the prediction, so that the next round has a bracket
-    free = np.minimum(np.where(guess > a, np.minimum(a + 1.1 * (guess - a), a + max_step), a + max_step), b)
+    # no failing state known yet: 10 % past the prediction, so that the next round has a bracket;
+    # 50 % past it from the second passing step in a row on where ``stretch`` (the fold events
+    # are convex in the parameter away from their roots, so that the secant falls short: OVERSHOOT)
+    past = np.where((kept >= 2) & stretch, OVERSHOOT[1], OVERSHOOT[0])
+    free = np.minimum(np.where(guess > a, np.minimum(a + past * (guess - a), a + max_step), a + max_step), b)
     # a prediction inside the bracket is kept at least 0.2 % of it from either end (so that the
     # bracket shrinks by at least that much each round), bisection where it leaves the bracket
     width = b - a
