@@ -16,7 +16,7 @@ from reference_envelope import Reference
 from vdyn.calculators.envelope import build_car
 from vdyn.errors import InputError
 from vdyn.physics import envelope as phys
-from vdyn.physics.envelope_limits import FOLD_PIN, envelope_summary, max_cornering, switch_root
+from vdyn.physics.envelope_limits import FOLD_PIN, envelope_summary, max_cornering, max_deceleration, switch_root
 from vdyn.runner import calculate, compute, parse_options
 from vdyn.spec.loader import load_spec
 from vdyn.vehicle import Vehicle
@@ -96,6 +96,17 @@ def test_a_limit_is_the_independent_reference_solutions(name, m):
     n, why = Reference(car, radius=45.8).limit(m)
     assert float(got.limit[0]) == pytest.approx(n, abs=2e-5)
     assert got.why[0] == why
+
+
+def test_the_largest_deceleration_near_a_wheel_lock_is_the_references():
+    # The Burckhardt car at 45.8 m loses control at n = 0 with its wheels near their locks; the
+    # reference (tests/reference_envelope.py, Reference(car, radius=45.8).max_deceleration(),
+    # about a minute: the states followed in small steps and bisected to 1e-9 g) prints
+    # 0.7911888385 g. A search step stretched past its prediction there landed on another
+    # solution beyond the first failure (0.7911904 g).
+    car, _ = build_car(Vehicle.from_spec(load_spec(str(VEHICLES / "rrl-lr314-burckhardt.toml"))), None)
+    m, _ = max_deceleration(car, phys.Path(radius=45.8))
+    assert m == pytest.approx(0.7911888385, abs=5e-7)
 
 
 def _branch_ploughs(car, path, m, z, X, kind, locked, step=2e-4, smallest=1e-11):
