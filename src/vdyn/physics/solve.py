@@ -22,8 +22,8 @@ import numpy as np
 #: of a run of passing values (the low end moved at least twice in a row). A fold event such as
 #: an axle's turn, (dp/dζ)², is linear in p only near its root: on the SAAB 9-3's front turn it
 #: falls as (p* − p)^q with q from 1.6 down to 1.1 over the last 0.11 g, so that each secant
-#: through two passing values predicted about half the remaining step (ten rounds to reach the
-#: fold at 1.1, six at 1.5). Not where a wheel is near its lock (the limit searches pass
+#: through two passing values predicted about half the remaining step (eleven rounds from rest
+#: to the fold at 1.1, seven at 1.5). Not where a wheel is near its lock (the limit searches pass
 #: ``stretch`` False there): a longer step may then land on another branch of the solutions.
 OVERSHOOT = (1.1, 1.5)
 
