@@ -9,14 +9,16 @@ import pytest
 from vdyn.physics.solve import fold_step, level_step
 
 
-def search(events, top: float, tol: float = 1e-12, rounds: int = 200):
+def search(events, top: float, tol: float = 1e-12, rounds: int = 200, cap: float | None = None, bracketed=None):
     """The last value before the first root of any of ``events`` (functions of one value,
-    positive before their root), by level_step as first_failure drives it."""
+    positive before their root), by level_step as first_failure drives it: steps of at most
+    ``cap`` (default a fifth of ``top``); the round in which a failing value is first known is
+    appended to the list ``bracketed``, if given."""
     a, b, known = 0.0, top, False
     e_a = np.array([[f(a)] for f in events])
     p_prev, e_prev, e_hi = np.nan, np.full(e_a.shape, np.nan), np.full(e_a.shape, np.nan)
     kept = 0
-    for _ in range(rounds):
+    for count in range(1, rounds + 1):
         t = float(
             level_step(
                 np.array([a]),
@@ -27,13 +29,15 @@ def search(events, top: float, tol: float = 1e-12, rounds: int = 200):
                 e_prev,
                 e_hi,
                 np.array([kept]),
-                np.array([0.2 * top]),
+                np.array([0.2 * top if cap is None else cap]),
             )[0]
         )
         e_t = np.array([[f(t)] for f in events])
         if (e_t > 0).all():
             p_prev, e_prev, a, e_a, kept = a, e_a, t, e_t, kept + 1
         else:
+            if not known and bracketed is not None:
+                bracketed.append(count)
             b, known, e_hi, kept = t, True, e_t, 0
         if known and b - a <= tol:
             return a, b
@@ -98,29 +102,8 @@ def test_a_convex_fold_event_is_bracketed_in_few_rounds():
     def event(x):
         return (root - x) * (abs(root - x) + c) ** 0.6
 
-    a, b, known, kept = 0.0, 3.0, False, 0
-    e_a, p_prev, e_prev = np.array([[event(a)]]), np.nan, np.full((1, 1), np.nan)
-    rounds = 0
-    while not known:
-        rounds += 1
-        t = float(
-            level_step(
-                np.array([a]),
-                np.array([b]),
-                np.array([known]),
-                e_a,
-                np.array([p_prev]),
-                e_prev,
-                np.full((1, 1), np.nan),
-                np.array([kept]),
-                np.array([0.33]),
-            )[0]
-        )
-        e_t = np.array([[event(t)]])
-        if e_t[0, 0] > 0:
-            p_prev, e_prev, a, e_a, kept = a, e_a, t, e_t, kept + 1
-        else:
-            b, known = t, True
-    assert a < root < b and rounds <= 9
+    rounds: list[int] = []
+    lo, hi = search([event], 3.0, cap=0.33, bracketed=rounds)
+    assert lo <= root <= hi and rounds[0] <= 9
     lo, hi = search([event], 3.0)
     assert lo <= root <= hi
