@@ -11,7 +11,7 @@ import pytest
 from conftest import G0, VEHICLES
 from vdyn.calculators.envelope import build_car
 from vdyn.physics import envelope as phys
-from vdyn.physics.envelope_limits import max_cornering, state_at
+from vdyn.physics.envelope_limits import FOLDS, max_cornering, state_at
 from vdyn.physics.tires.slip import similarity_forces
 from vdyn.spec.loader import load_spec
 from vdyn.vehicle import Vehicle
@@ -148,8 +148,12 @@ def test_limit_states_hold_and_a_level_just_above_does_not(car):
     m = np.array([0.0, 0.1, 0.2])
     lim = max_cornering(car, m, PATH)
     assert lim.started.all()
-    near = np.stack([state_at(car, PATH, lim, i, lim.limit[i] - 1e-6) for i in range(m.size)], axis=1)
-    below = phys.solve(car, PATH, m, lim.limit - 1e-6, start=near)
+    # just below a fold of the branch (an axle's turn, a wheel's lock) a second state, past the
+    # fold, is within √ of the gap: a start interpolated from the search's states can fall on
+    # either, so those limits are checked 1e-4 g below (where the two are well apart)
+    gap = np.where(np.isin(lim.event, FOLDS), 1e-4, 1e-6)
+    near = np.stack([state_at(car, PATH, lim, i, lim.limit[i] - gap[i]) for i in range(m.size)], axis=1)
+    below = phys.solve(car, PATH, m, lim.limit - gap, start=near)
     assert below.feasible.all()
     above = phys.solve(car, PATH, m, lim.limit + 1e-6, start=near)
     assert not above.feasible.any()

@@ -9,7 +9,9 @@ import pytest
 from vdyn.physics.solve import fold_step, level_step
 
 
-def search(events, top: float, tol: float = 1e-12, rounds: int = 200, cap: float | None = None, bracketed=None):
+def search(
+    events, top: float, tol: float = 1e-12, rounds: int = 200, cap: float | None = None, bracketed=None, convex=None
+):
     """The last value before the first root of any of ``events`` (functions of one value,
     positive before their root), by level_step as first_failure drives it: steps of at most
     ``cap`` (default a fifth of ``top``); the round in which a failing value is first known is
@@ -30,6 +32,7 @@ def search(events, top: float, tol: float = 1e-12, rounds: int = 200, cap: float
                 e_hi,
                 np.array([kept]),
                 np.array([0.2 * top if cap is None else cap]),
+                convex=convex,
             )[0]
         )
         e_t = np.array([[f(t)] for f in events])
@@ -107,3 +110,29 @@ def test_a_convex_fold_event_is_bracketed_in_few_rounds():
     assert lo <= root <= hi and rounds[0] <= 9
     lo, hi = search([event], 3.0)
     assert lo <= root <= hi
+
+
+def test_a_short_failure_of_a_regular_event_is_not_stepped_over():
+    # a regular event (eq. 33's margin) that fails from 0.5 to 0.52 only and holds again
+    # beyond (the brush car's margin on the 300 m path fails over 0.01 g at m = 0.2038): the
+    # secant through the start and the first step (5e-3) predicts 0.5 exactly; a step 10 % past
+    # it lands at 0.5495, past the failure (and the search then never fails). Marked not convex,
+    # the step goes at most 2.5e-3 past it.
+    def event(x):
+        return 0.5 - x + 2 * max(0.0, x - 0.51)
+
+    lo, hi = search([event], 1.0, cap=0.6, convex=[False])
+    assert lo <= 0.5 <= hi
+
+
+def test_a_short_failure_just_above_the_start_is_not_bisected_over():
+    # a regular event failing from 0.017 to 0.027 only (a search started just below a
+    # neighbour's limit, under eq. 33's short failure), and a second event failing from 0.1 on:
+    # a first step of the largest size (0.2) fails on the second; the bisection and regula falsi
+    # after it then land on passing values above the short failure, which no secant has seen
+    # yet. A first step of at most 5e-3 gives the secant that finds it.
+    def short(x):
+        return 0.017 - x + 2 * max(0.0, x - 0.022)
+
+    lo, hi = search([short, lambda x: 0.1 - x], 1.0, convex=[False, False])
+    assert lo <= 0.017 <= hi

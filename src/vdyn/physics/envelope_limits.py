@@ -96,6 +96,9 @@ ROUNDS = 200
 EVENTS = ("margin", "front", "rear", "front_turn", "rear_turn", "lock_0", "lock_1", "lock_2", "lock_3")
 FRONT_EVENTS = (1, 3, 5, 6)  # the front axle or a front wheel: plough
 FOLDS = (3, 4, 5, 6, 7, 8)
+#: The events whose predicted roots a run of passing steps may go 50 % past (the folds':
+#: convex in the parameter away from their roots; :data:`vdyn.physics.solve.OVERSHOOT`).
+CONVEX = np.isin(np.arange(len(EVENTS)), FOLDS)
 #: The coordinate each fold event is followed in through its fold.
 FOLD_PIN = {3: PIN_FRONT, 4: PIN_REAR, 5: PIN_SLIP, 6: PIN_SLIP + 1, 7: PIN_SLIP + 2, 8: PIN_SLIP + 3}
 #: A lock's limit is confirmed by a state this far beyond it (g): where one exists with
@@ -240,8 +243,10 @@ def first_failure(car: Car, path: Path, search: Search, start: States) -> Failur
             ev_hi[:, levels],
             kept[levels],
             span[levels] * MAX_STEP,
-            # (no step stretched past its prediction where a wheel is near its lock)
+            # (no step stretched past its prediction where a wheel is near its lock, nor past
+            # a regular event's: eq. 33's margin can fail over a short range only)
             ~(ev_lo[5:, levels] < LOCK_NEAR).any(axis=0),
+            CONVEX,
         )
         sub_x, sub_t = lo.X[:, levels], lo.tangent[:, levels]
         # the tangent, and its change since the last state on the branch (a second-order predictor)
@@ -881,14 +886,17 @@ def switch_root(car: Car, path: Path, limits: Failure, grid, j: int) -> float | 
     folds, lo, last = [first], a, None
     for _ in range(SWITCH_ROUNDS):
         near = folds[-1]
+        # (folds that have not sharpened on the way are no saddle's: the fold goes on below,
+        # only not found there from the folds above)
+        saddle = near.event <= SADDLE_SHARPENING * first.event
         if near.m - lo <= SWITCH_ROOT_TOLERANCE:
-            return 0.5 * (lo + near.m) if lo > a else None
+            return 0.5 * (lo + near.m) if lo > a and saddle else None
         guess = _predicted_root(folds, lo)
         if guess is None:
             trial = 0.5 * (lo + near.m)
         else:
             if last is not None and abs(guess - last) <= SWITCH_ROOT_TOLERANCE:
-                return guess
+                return guess if saddle else None
             last = guess
             trial = guess + SWITCH_APPROACH * (near.m - guess)
         found = fold_of(car, path, trial, near, kind, locked)
@@ -901,6 +909,11 @@ def switch_root(car: Car, path: Path, limits: Failure, grid, j: int) -> float | 
 
 #: Each next fold is solved this share of the way from the predicted root back to the nearest fold.
 SWITCH_APPROACH = 0.1
+#: A root closed on folds is a saddle's only if their event fell below this share of its value
+#: at the plough grid point (at a saddle it falls about linearly in m to zero: some 1e-7 of it
+#: 1e-9 g from the root; the brush car on the 300 m path, whose fold goes on below the change
+#: there, kept it at about the same value).
+SADDLE_SHARPENING = 1e-2
 
 
 def _predicted_root(folds: list[Fold], lo: float) -> float | None:
@@ -1025,7 +1038,10 @@ def handling_limits(car: Car, path: Path) -> HandlingLimits:
     near = saturation * (1 - 1e-6)
     if not out.started[0]:  # no stable level at all (beyond the critical speed): the limit is 0
         limit, axle, behaviour = 0.0, "rear", "spin"
-    elif limit < near:
+    elif limit < near and not (out.event[0] == out.event[1] and out.event[0] in FOLDS):
+        # (the same fold ending both searches is the saturation: the limit's level bracket can
+        # close short of it, about 1e-6 g, where Newton's method at a fixed level fails next to
+        # a fold the saturation search followed through in its coordinate)
         axle = "front" if out.why[0] == "plough" else "rear"
         behaviour = BEHAVIOUR[axle]
     else:

@@ -26,18 +26,32 @@ import numpy as np
 #: to the fold at 1.1, seven at 1.5). Not where a wheel is near its lock (the limit searches pass
 #: ``stretch`` False there): a longer step may then land on another branch of the solutions.
 OVERSHOOT = (1.1, 1.5)
+#: The most a step goes past a regular event's predicted root, in the parameter's units (g in
+#: the limit searches): such an event (eq. 33's margin, an axle's slope along the solution) can
+#: fail over a short range only and hold again beyond it (the brush car's margin on the 300 m
+#: path fails over 0.01 g at m = 0.2038), which a longer step past its root would cross.
+#: Half the reference solution's scan step (tests/reference_envelope.py, 0.005 g).
+REGULAR_PAST = 2.5e-3
+#: The largest first step of a search (no secant yet), in the parameter's units (g in the limit
+#: searches): from a start near a short failure of a regular event (a search started just below
+#: a neighbour's limit), a longer step and the bisection after it can land past that failure on
+#: a passing state. The reference solution's scan step.
+FIRST_STEP = 5e-3
 
 
-def level_step(a, b, known, e_lo, p_prev, e_prev, e_hi, kept, max_step, stretch=True):
+def level_step(a, b, known, e_lo, p_prev, e_prev, e_hi, kept, max_step, stretch=True, convex=None):
     """The next value of each search's parameter in its bracket [a, b] (``known``: b fails; else
     b is only the search's top): the earliest root its events predict (``e_lo`` (k, N) the
     events' values at a, positive while they pass; ``e_prev`` at the passing value ``p_prev``
-    before it; ``e_hi`` at b) —
-    regula falsi toward a known failing state's values (Illinois: halved for each round past the
-    first that the low end has moved in a row), else the secant through the last two passing states — kept inside
-    the bracket (bisection where a prediction leaves it), at most ``max_step`` above ``a``
-    while no failure is known; ``stretch`` (per search) False keeps every step 10 % past its
-    prediction (:data:`OVERSHOOT`)."""
+    before it; ``e_hi`` at b) — regula falsi toward a known failing state's values (Illinois:
+    halved for each round past the first that the low end has moved in a row), else the secant
+    through the last two passing states — kept inside the bracket (bisection where a prediction
+    leaves it), at most ``max_step`` above ``a`` while no failure is known (the first step,
+    with no ``p_prev``, at most :data:`FIRST_STEP`).
+
+    ``stretch`` (per search) False keeps every step 10 % past its prediction
+    (:data:`OVERSHOOT`); an earliest root predicted by an event that is not ``convex`` ((k,)
+    per event, default every one) is stepped 10 % past, at most :data:`REGULAR_PAST`."""
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         weight = 0.5 ** np.maximum(kept - 1, 0)
         falsi = np.where(
@@ -47,12 +61,19 @@ def level_step(a, b, known, e_lo, p_prev, e_prev, e_hi, kept, max_step, stretch=
         )
         slope_ok = np.isfinite(p_prev) & (e_prev > e_lo) & np.isfinite(e_prev) & np.isfinite(e_lo)
         secant = np.where(slope_ok, a + e_lo * (a - p_prev) / (e_prev - e_lo), np.inf)
-        guess = np.minimum(falsi, secant).min(axis=0)
+        roots = np.minimum(falsi, secant)
+        guess = roots.min(axis=0)
+        earliest = roots.argmin(axis=0)
     # no failing state known yet: 10 % past the prediction, so that the next round has a bracket;
     # 50 % past it from the second passing step in a row on where ``stretch`` (the fold events
     # are convex in the parameter away from their roots, so that the secant falls short: OVERSHOOT)
-    past = np.where((kept >= 2) & stretch, OVERSHOOT[1], OVERSHOOT[0])
-    free = np.minimum(np.where(guess > a, np.minimum(a + past * (guess - a), a + max_step), a + max_step), b)
+    # (a regular event's at most REGULAR_PAST past it)
+    convex = np.ones(len(e_lo), dtype=bool) if convex is None else np.asarray(convex, dtype=bool)[earliest]
+    past = np.where((kept >= 2) & stretch & convex, OVERSHOOT[1], OVERSHOOT[0])
+    ahead = np.where(convex, past * (guess - a), np.minimum(past * (guess - a), guess - a + REGULAR_PAST))
+    # (the first step, without a secant, at most FIRST_STEP)
+    step = np.where(np.isfinite(p_prev), max_step, np.minimum(max_step, FIRST_STEP))
+    free = np.minimum(np.where(guess > a, np.minimum(a + ahead, a + step), a + step), b)
     # a prediction inside the bracket is kept at least 0.2 % of it from either end (so that the
     # bracket shrinks by at least that much each round), bisection where it leaves the bracket
     width = b - a
