@@ -11,7 +11,7 @@ import pytest
 from conftest import G0, VEHICLES
 from vdyn.calculators.envelope import build_car
 from vdyn.physics import envelope as phys
-from vdyn.physics.envelope_limits import FOLDS, max_cornering, state_at
+from vdyn.physics.envelope_limits import EVENTS, FOLDS, max_cornering, state_at
 from vdyn.physics.tires.slip import similarity_forces
 from vdyn.spec.loader import load_spec
 from vdyn.vehicle import Vehicle
@@ -225,3 +225,14 @@ def test_the_halved_steps_of_one_newton_iteration_are_linearised_together(monkey
     phys.solve(car, PATH, m, np.zeros(m.size), axle_locks=False)
     sequence = "".join(calls)
     assert "r" in sequence and "rJr" not in sequence
+
+
+def test_a_fold_reached_in_another_wheels_coordinate_is_the_locking_wheels():
+    # the Burckhardt car braking at 0.79 g on the 45.8 m path: the branch ends where the inner
+    # rear wheel locks (the reference solution: spin, at n = 0.0366840386, the front's
+    # conditions holding well beyond), reached in the search by following the inner front
+    # wheel's slip, which falls toward its own lock first; the label is the inner rear's
+    car = car_of("rrl-lr314-burckhardt")
+    lim = max_cornering(car, np.array([0.787, 0.79]), PATH)
+    assert abs(lim.limit[1] - 0.0366840386) < 2e-9 and abs(lim.limit[0] - 0.0402010381) < 2e-9
+    assert lim.why.tolist() == ["spin", "spin"] and [EVENTS[k] for k in lim.event] == ["lock_3", "lock_3"]

@@ -447,7 +447,10 @@ def first_failure(car: Car, path: Path, search: Search, start: States) -> Failur
                 resolved = abs(g_lo[i] * width) <= TOLERANCE * max(1.0, abs(lo_p[i]))
                 if (np.isfinite(width) and (resolved or abs(width) <= FOLD_TOLERANCE)) or gap <= 0.1 * TOLERANCE:
                     finished[i] = True
-                    event[i] = fold[i]
+                    # the event is the fold event at its root there, whichever coordinate
+                    # followed the branch to it (the branch folds where one wheel or axle tops
+                    # out; another wheel's slip turns there too)
+                    event[i] = FOLDS[int(np.argmin(ev_lo[list(FOLDS), i]))]
             elif hi_known[i] and hi_p[i] - lo_p[i] <= TOLERANCE * max(1.0, abs(hi_p[i])):
                 finished[i] = True
                 event[i] = -2  # a level bracket: labelled below
@@ -455,10 +458,14 @@ def first_failure(car: Car, path: Path, search: Search, start: States) -> Failur
                 finished[i] = True  # the top: no limit
         done = idx[finished[idx]]
         # a lock ends the limit unless a state with control exists just beyond it (the wheel
-        # locked, its axle taking the loss); an axle's turn has no state beyond. (A level
-        # bracket closed on a change of lock pattern, its high end passing: the same.)
+        # locked, its axle taking the loss) — a fold followed in a wheel's slip or labelled a
+        # wheel's lock; an axle's turn has no state beyond. (A level bracket closed on a change
+        # of lock pattern, its high end passing: the same.)
         beyond = [
-            i for i in done if (fold[i] >= 5 and target[i] < 0) or (fold[i] < 0 and event[i] == -2 and hi_lock[i])
+            i
+            for i in done
+            if (fold[i] >= 0 and target[i] < 0 and max(fold[i], event[i]) >= 5)
+            or (fold[i] < 0 and event[i] == -2 and hi_lock[i])
         ]
         if beyond:
             rows = np.array(beyond)
