@@ -33,16 +33,22 @@ RIDE = str(VEHICLES / "vdyn-ride-example.toml")
 
 
 def _least_cpu(*args: str) -> float:
-    """Least CPU ms of two warm runs of ``vdyn ARGS`` in this process (after a first one):
-    the least, so that a garbage collection or a busy neighbour does not count."""
-    times = []
-    for _ in range(3):
+    """Least CPU ms of the warm runs of ``vdyn ARGS`` in this process (after a first one): at
+    least two, and up to eight while they add up to less than 100 ms (a run of a few ms is
+    easily doubled by a garbage collection or a busy neighbour); the least, so that such a
+    hit does not count."""
+    serial = () if args[0] == "tire-fit" else ("--jobs", "1")
+    warm: list[float] = []
+    for k in range(9):
         start = time.process_time()
-        serial = () if args[0] == "tire-fit" else ("--jobs", "1")
         code, _, err, _ = cli(*args, *serial, "--max-seconds", "1e6")
-        times.append((time.process_time() - start) * 1000)
+        ms = (time.process_time() - start) * 1000
         assert code == 0, err
-    return min(times[1:])
+        if k:
+            warm.append(ms)
+        if len(warm) >= 2 and sum(warm) >= 100:
+            break
+    return min(warm)
 
 
 #: the probe of the machine's speed now: a one-off traction CSV, whose estimate is work.py's
