@@ -182,6 +182,16 @@ def perturbed_specs(folder: Path, count: int) -> list[str]:
     return out
 
 
+def sedan_through_pint(folder: Path, sedan: str) -> str:
+    """The sedan with its CG height written as ``7/12 yd`` (21 in): the same car, whose start-up
+    includes pint's import and registry (a yard is not one of vdyn's own units)."""
+    text = Path(sedan).read_text()
+    assert 'cg_height = "21 in"' in text
+    dest = folder / "sedan-through-pint.toml"
+    dest.write_text(text.replace('cg_height = "21 in"', 'cg_height = "7/12 yd"'))
+    return str(dest)
+
+
 #: One process: the phases of a one-off ``traction`` CSV (the same work as the CLI's, without
 #: typer's command line), each timed; pint last, for comparison (that run never imports it).
 PHASES = """
@@ -276,16 +286,14 @@ def main() -> None:
         many = perturbed_specs(tmp, 100)
         points = points_csv(tmp)
         saloon_tir = str(VEHICLES / "rrl-lr314-saloon-tir.toml")
-        saab, saloon, sedan, fwd = (
-            str(VEHICLES / f"{n}.toml")
-            for n in ("saab-9-3", "rrl-lr314-saloon", "gillespie-rwd-sedan", "bma4723-fwd-car")
-        )
+        saab, saloon, sedan = (str(VEHICLES / f"{n}.toml") for n in ("saab-9-3", "rrl-lr314-saloon", "gillespie-rwd-sedan"))
+        through_pint_spec = sedan_through_pint(tmp, sedan)
         cases = [  # (name, argv, budgets: see the module docstring)
             ("vdyn --version", [VDYN, "--version"], "2x"),
             ("vdyn --help", [VDYN, "--help"], "2x"),
             ("traction, CSV", [VDYN, "traction", sedan, "-f", "csv"], "3.5x, 60 MB"),
-            # a spec with units that are not vdyn's own (kg, cm): pint imported, its registry built
-            ("traction, CSV, units through pint", [VDYN, "traction", fwd, "-f", "csv"], ""),
+            # the sedan with its CG height in yards, not one of vdyn's own units: pint imported, its registry built
+            ("traction, CSV, units through pint", [VDYN, "traction", through_pint_spec, "-f", "csv"], ""),
             (
                 "brake-efficiency, CSV",
                 [VDYN, "brake-efficiency", str(VEHICLES / "gillespie-brake-example.toml"), "-f", "csv"],

@@ -42,6 +42,7 @@ def test_own_units_convert_as_pint_does():
 
     table = own_units()
     assert ("axle_load", (("kg", 1),)) in table and ("roll_stiffness", (("lbf", 1), ("ft", 1), ("deg", -1))) in table
+    assert ("roll_stiffness", (("kN", 1), ("m", 1), ("rad", -1))) in table and ("length", (("mm", 1),)) in table
     for (kind, units), factor in table.items():
         assert _unit_factor(units, kind) == pytest.approx(factor, rel=1e-12), (kind, units)
 
@@ -55,8 +56,12 @@ def test_own_units_convert_as_pint_does():
         ("1150 lbf*ft/deg", "roll_stiffness", 1150 * 4.4482216152605 * 0.3048 * 180 / 3.141592653589793),
         ("1150 lbf ft / deg", "roll_stiffness", 1150 * 4.4482216152605 * 0.3048 * 180 / 3.141592653589793),
         ("80 km/h", "speed", 80 / 3.6),
-        ("25 cm", "length", 0.25),  # not one of vdyn's units: pint's path
+        ("25 cm", "length", 0.25),  # a prefixed SI unit: vdyn's own
         ("2 kN", "force", 2000.0),
+        ("35 kN/rad", "cornering_stiffness", 35000.0),
+        ("3 ft", "length", 3 * 0.3048),  # not one of the length's units: pint's path
+        ("2 kgf", "force", 2 * 9.80665),
+        ("0.8 MPa", "pressure", 8e5),
     ],
 )
 def test_both_paths_give_the_hand_value(text, kind, si):
@@ -67,7 +72,7 @@ def test_both_paths_give_the_hand_value(text, kind, si):
     own = own_unit_factor(parsed.units, kind)
     assert to_si(text, kind) == pytest.approx(si, rel=1e-12)
     assert parsed.number * _unit_factor(parsed.units, kind) == pytest.approx(si, rel=1e-12)
-    assert (own is None) == (text in ("25 cm", "2 kN"))
+    assert (own is None) == (text in ("3 ft", "2 kgf"))
 
 
 def test_one_suffix_means_one_display_unit():
@@ -288,3 +293,18 @@ def test_energy_in_us_units_is_foot_pounds():
     )
     si = json.loads(out)["rows"][0]["brake_energy_kj"]
     assert row["brake_energy_ft_lbf"] == pytest.approx(si * 1e3 / 1.3558179483314004, rel=1e-5)
+
+
+@pytest.mark.parametrize("name", ["rrl-lr314-saloon", "rrl-lr314-brush", "bma4723-fwd-car", "tme102-problem4-truck"])
+def test_bundled_specs_in_prefixed_si_units_do_not_import_pint(name):
+    """The LR 314 cars (kN), the BMA4723 car (cm) and the TME102 truck (kN/rad) load without
+    pint: its import and registry would add about four times numpy's start to every run."""
+    import subprocess
+    import sys
+
+    from conftest import VEHICLES
+
+    probe = "import sys; from vdyn.spec.loader import load_spec; load_spec(sys.argv[1]); print('pint' in sys.modules)"
+    out = subprocess.run([sys.executable, "-c", probe, str(VEHICLES / f"{name}.toml")], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "False"

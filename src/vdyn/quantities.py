@@ -5,14 +5,16 @@ two paths that give the same factor:
 
 * **vdyn's own units**: a unit that is exactly one of the kind's units in
   :data:`vdyn.units.QUANTITIES` (its SI unit, factor 1, or a display unit with its SI size;
-  for an axle load also the display units of a mass, times standard gravity) is converted
-  with that factor (:func:`own_unit_factor`). ``tests/test_units.py`` checks every such
-  factor against pint's, and the angle rule holds for them by the same test.
-* **anything else** goes through pint (:func:`_unit_factor`), imported (~0.15 s with its
-  registry) only then.
+  for an axle load also the display units of a mass, times standard gravity), or the SI unit
+  with a decimal prefix on its first term (``kN``, ``mm``, ``kN/rad``, ``kN*m/rad``, ``MPa``)
+  is converted with that factor (:func:`own_unit_factor`). ``tests/test_units.py`` checks
+  every such factor against pint's, and the angle rule holds for them by the same test.
+* **anything else** goes through pint (:func:`_unit_factor`), imported only then: its import
+  and registry take about half a second, four times numpy's start.
 
-So a spec written in bare SI numbers or in vdyn's display units (``"2100 lbf"``,
-``"1150 lbf*ft/deg"``, ``"80 km/h"``) never imports pint.
+So a spec written in bare SI numbers, in prefixed SI units or in vdyn's display units
+(``"2100 lbf"``, ``"1150 lbf*ft/deg"``, ``"80 km/h"``, ``"4.5 kN"``, ``"25 cm"``) never
+imports pint.
 """
 
 from __future__ import annotations
@@ -189,7 +191,28 @@ def own_units() -> dict[tuple[str, Units], float]:
             add(kind, shown.unit, shown.size)
     for shown in (QUANTITIES["mass"].si, QUANTITIES["mass"].us):
         add("axle_load", shown.unit, float(weight_of_mass(shown.size)))
+    for kind, q in QUANTITIES.items():
+        for units, factor in _prefixed(q.si_unit):
+            out.setdefault((kind, units), factor)
     return out
+
+
+#: The decimal prefixes of :func:`own_units`' prefixed SI units and their factors.
+PREFIXES = {"M": 1e6, "k": 1e3, "c": 1e-2, "m": 1e-3}
+
+
+def _prefixed(si_unit: str) -> list[tuple[Units, float]]:
+    """The SI unit ``si_unit`` with each of :data:`PREFIXES` on its first term, and the SI factor
+    of each (the prefix to that term's power: ``cm^2`` is 1e-4 m²); none where the grammar
+    does not read the unit or its first term is the kilogram (already prefixed)."""
+    try:
+        units = parse_text(f"1 {si_unit}").units
+    except QuantityError:
+        return []
+    if not units or units[0][0] == "kg":
+        return []
+    (name, power), rest = units[0], units[1:]
+    return [(((p + name, power), *rest), size**power) for p, size in PREFIXES.items()]
 
 
 def own_unit_factor(units: Units, dimension: str) -> float | None:
