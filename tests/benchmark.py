@@ -286,7 +286,9 @@ def main() -> None:
         many = perturbed_specs(tmp, 100)
         points = points_csv(tmp)
         saloon_tir = str(VEHICLES / "rrl-lr314-saloon-tir.toml")
-        saab, saloon, sedan = (str(VEHICLES / f"{n}.toml") for n in ("saab-9-3", "rrl-lr314-saloon", "gillespie-rwd-sedan"))
+        saab, saloon, sedan = (
+            str(VEHICLES / f"{n}.toml") for n in ("saab-9-3", "rrl-lr314-saloon", "gillespie-rwd-sedan")
+        )
         through_pint_spec = sedan_through_pint(tmp, sedan)
         cases = [  # (name, argv, budgets: see the module docstring)
             ("vdyn --version", [VDYN, "--version"], "2x"),
