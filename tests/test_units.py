@@ -3,8 +3,12 @@ module's units derived from it."""
 
 from __future__ import annotations
 
+import subprocess
+import sys
+
 import pytest
 
+from conftest import VEHICLES
 from vdyn.units import QUANTITIES, output_kind
 
 
@@ -299,11 +303,6 @@ def test_energy_in_us_units_is_foot_pounds():
 def test_bundled_specs_in_prefixed_si_units_do_not_import_pint(name):
     """The LR 314 cars (kN), the BMA4723 car (cm) and the TME102 truck (kN/rad) load without
     pint: its import and registry would add about four times numpy's start to every run."""
-    import subprocess
-    import sys
-
-    from conftest import VEHICLES
-
     probe = "import sys; from vdyn.spec.loader import load_spec; load_spec(sys.argv[1]); print('pint' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", probe, str(VEHICLES / f"{name}.toml")], capture_output=True, text=True)
     assert out.returncode == 0, out.stderr
